@@ -1,0 +1,1 @@
+srl_add_plugin(srl_classic SOURCES cartsafe.cc gridnav.cc plugin.cc)

@@ -1,0 +1,44 @@
+# The C ABI and the C++ SDK that plugin authors include.
+add_library(srl_sdk INTERFACE)
+add_library(srl::sdk ALIAS srl_sdk)
+target_include_directories(srl_sdk INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(srl_sdk INTERFACE nlohmann_json::nlohmann_json srl_core)
+
+# Core numerics: networks, optimizer, policies, normalizer, GAE, RNG.
+add_library(srl_core STATIC
+  core/adam.cc core/gae.cc core/mlp.cc core/normalizer.cc core/policy.cc core/rng.cc
+  core/statistics.cc)
+target_include_directories(srl_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(srl_core PUBLIC Eigen3::Eigen)
+
+# Host: plugin loading, the training pipeline, run directories.
+find_package(Git QUIET)
+set(SRL_HOST_COMMIT "unknown")
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty --abbrev=12
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE SRL_HOST_COMMIT
+    OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(NOT SRL_HOST_COMMIT)
+    set(SRL_HOST_COMMIT "unknown")
+  endif()
+endif()
+
+add_library(srl_host STATIC
+  host/checkpoint.cc host/config_schema.cc host/env_instance.cc host/algo_instance.cc
+  host/host_config.cc host/plugin_registry.cc host/policy_server.cc host/progress_log.cc
+  host/run_directory.cc host/sampler.cc host/suggest.cc host/thread_pool.cc host/trainer.cc)
+target_include_directories(srl_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR})
+target_link_libraries(srl_host PUBLIC srl_core nlohmann_json::nlohmann_json Boost::headers
+  Threads::Threads ${CMAKE_DL_LIBS})
+target_compile_definitions(srl_host PUBLIC BOOST_DLL_USE_STD_FS
+  PRIVATE SRL_BUILD_PLUGIN_DIR="${SRL_PLUGIN_OUTPUT_DIR}"
+          SRL_INSTALL_PLUGIN_DIR="${SRL_INSTALL_PLUGIN_DIR}"
+          SRL_HOST_COMMIT="${SRL_HOST_COMMIT}")
+
+add_executable(safe-rl-bench app/main.cc app/cli.cc app/progress_display.cc)
+target_link_libraries(safe-rl-bench PRIVATE srl_host CLI11::CLI11)
+install(TARGETS safe-rl-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/srl DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

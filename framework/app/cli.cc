@@ -1,0 +1,289 @@
+#include "cli.h"
+
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "framework/host/checkpoint.h"
+#include "framework/host/config_schema.h"
+#include "framework/host/error.h"
+#include "framework/host/host_config.h"
+#include "framework/host/plugin_registry.h"
+#include "framework/host/trainer.h"
+#include "progress_display.h"
+
+namespace srl::app {
+namespace {
+
+using host::Error;
+using nlohmann::json;
+
+std::atomic<bool> g_interrupted{false};
+
+void OnSignal(int) {
+  g_interrupted.store(true);
+  // a second signal ends the process at once
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+}
+
+struct TrainArgs {
+  std::string algo, env, config_file, out, resume;
+  std::vector<std::string> sets;
+  int64_t seed = -1, iterations = -1, stop_after = -1;
+};
+
+// The user's configuration: --config file, then --set, then --seed/--iterations.
+json UserConfig(const TrainArgs& a) {
+  json user = json::object();
+  if (!a.config_file.empty()) {
+    const std::string text = host::ReadFile(a.config_file);
+    try {
+      user = json::parse(text);
+    } catch (const json::parse_error& e) {
+      throw Error("malformed JSON in --config '" + a.config_file + "': " + e.what());
+    }
+    if (!user.is_object()) throw Error("--config '" + a.config_file + "' must hold a JSON object");
+  }
+  for (const std::string& s : a.sets) {
+    const size_t eq = s.find('=');
+    if (eq == std::string::npos || eq == 0) throw Error("--set '" + s + "' is not key=value");
+    const std::string key = s.substr(0, eq);
+    const json value = host::ParseSetValue(s.substr(eq + 1));
+    const size_t dot = key.find('.');
+    if (dot != std::string::npos) {
+      const std::string scope = key.substr(0, dot);
+      if (scope != "algo" && scope != "env") {
+        throw Error("--set '" + s + "': a dotted key must start with 'algo.' or 'env.'");
+      }
+      user[scope][key.substr(dot + 1)] = value;
+    } else {
+      user[key] = value;
+    }
+  }
+  if (a.seed >= 0) user["seed"] = a.seed;
+  if (a.iterations >= 0) user["iterations"] = a.iterations;
+  return user;
+}
+
+json Section(const json& user, const char* scope) {
+  if (!user.contains(scope)) return json::object();
+  if (!user[scope].is_object()) throw Error(std::string("'") + scope + "' must be a JSON object of settings");
+  return user[scope];
+}
+
+host::RunSetup Resolve(const host::PluginRegistry& registry, const std::string& algo, const std::string& env,
+                       json user) {
+  host::RunSetup setup;
+  setup.algo = registry.Find(SRL_KIND_ALGORITHM, algo);
+  setup.env = registry.Find(SRL_KIND_ENVIRONMENT, env);
+  const json algo_user = Section(user, "algo"), env_user = Section(user, "env");
+  user.erase("algo");
+  user.erase("env");
+  setup.host = host::ResolveConfig(host::HostSchema(), user, "host");
+  setup.algo_config = host::ResolveConfig(host::ParseSchema(setup.algo.component->config_schema, "algorithm '" + algo + "'"),
+                                          algo_user, "algorithm '" + algo + "'");
+  setup.env_config = host::ResolveConfig(host::ParseSchema(setup.env.component->config_schema, "environment '" + env + "'"),
+                                         env_user, "environment '" + env + "'");
+  return setup;
+}
+
+// A resumed run must load the same plugin versions it was started with.
+void CheckSameVersion(const host::ComponentRef& ref, const json& recorded, const char* what) {
+  const std::string version = recorded.at("plugin_version").get<std::string>();
+  if (version != ref.plugin->info->version) {
+    throw Error(std::string(what) + " '" + ref.component->name + "' is version " + ref.plugin->info->version +
+                " but the run was started with " + version + "; an exact resume needs the same plugin");
+  }
+}
+
+int Train(const TrainArgs& a, const host::PluginRegistry& registry) {
+  std::unique_ptr<host::Trainer> trainer;
+  host::RunPaths paths;
+  if (!a.resume.empty()) {
+    if (!a.algo.empty() || !a.env.empty() || !a.config_file.empty() || !a.out.empty() || !a.sets.empty() ||
+        a.seed >= 0 || a.iterations >= 0) {
+      throw Error("--resume continues a run exactly as its config.json says; drop --algo, --env, --config, "
+                  "--set, --seed, --iterations and --out");
+    }
+    paths.root = a.resume;
+    host::CheckResumable(paths);
+    json doc;
+    try {
+      doc = json::parse(host::ReadFile(paths.config()));
+      json user = doc.at("host");
+      user["algo"] = doc.at("algo").at("config");
+      user["env"] = doc.at("env").at("config");
+      host::RunSetup setup = Resolve(registry, doc.at("algo").at("name"), doc.at("env").at("name"), user);
+      CheckSameVersion(setup.algo, doc["algo"], "algorithm");
+      CheckSameVersion(setup.env, doc["env"], "environment");
+      trainer = std::make_unique<host::Trainer>(setup, paths);
+    } catch (const json::exception& e) {
+      throw Error("cannot resume '" + a.resume + "': malformed config.json: " + e.what());
+    }
+    trainer->Resume();
+  } else {
+    if (a.algo.empty() || a.env.empty()) throw Error("train needs --algo and --env (or --resume DIR)");
+    const host::RunSetup setup = Resolve(registry, a.algo, a.env, UserConfig(a));
+    paths.root = a.out.empty()
+        ? host::DefaultRunDirectory("runs", a.env, a.algo, setup.host.at("seed").get<uint64_t>())
+        : std::filesystem::path(a.out);
+    host::CheckCreatable(paths.root);
+    trainer = std::make_unique<host::Trainer>(setup, paths);
+    trainer->Start();
+  }
+  std::fprintf(stderr, "run directory: %s\n", paths.root.string().c_str());
+
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  ProgressDisplay display(stdout, ::isatty(STDOUT_FILENO) != 0);
+  const auto outcome = trainer->Run(a.stop_after, [&](const host::IterationReport& r) { display.Show(r); },
+                                    &g_interrupted);
+  if (outcome == host::Trainer::Outcome::kStopped) {
+    std::fprintf(stderr, "stopped; continue with: safe-rl-bench train --resume %s\n", paths.root.string().c_str());
+    return g_interrupted.load() ? 130 : 0;
+  }
+  std::fprintf(stderr, "finished: %s\n", paths.summary().string().c_str());
+  return 0;
+}
+
+int List(const host::PluginRegistry& registry) {
+  if (registry.plugins().empty()) std::printf("no plugins found\n");
+  for (const host::LoadedPlugin& p : registry.plugins()) {
+    std::printf("%-11s %-16s %-8s ABI %u.%u  %s\n",
+                p.info->kind == SRL_KIND_ALGORITHM ? "algorithm" : "environment", p.info->name,
+                p.info->version, p.info->abi_major, p.info->abi_minor, p.path.string().c_str());
+    for (uint32_t i = 0; i < p.info->num_components; ++i) {
+      const srl_component& c = p.info->components[i];
+      std::printf("    %-16s %s\n", c.name, c.description ? c.description : "");
+    }
+  }
+  for (const std::string& problem : registry.problems()) std::fprintf(stderr, "warning: %s\n", problem.c_str());
+  return 0;
+}
+
+void PrintSchema(const json& schema) {
+  for (const auto& [key, spec] : schema.items()) {
+    std::string range;
+    if (spec.contains("min") || spec.contains("max")) {
+      range = "[" + (spec.contains("min") ? spec["min"].dump() : "") + ", " +
+              (spec.contains("max") ? spec["max"].dump() : "") + "]";
+    }
+    if (spec.contains("choices")) range = spec["choices"].dump();
+    std::printf("  %-22s %-13s %-12s %-16s %s\n", key.c_str(), spec["type"].get<std::string>().c_str(),
+                spec["default"].dump().c_str(), range.c_str(), spec.value("doc", "").c_str());
+  }
+}
+
+int Describe(const std::string& name, bool as_json, const host::PluginRegistry& registry) {
+  json schema;
+  std::string title;
+  if (name == "host") {
+    schema = host::HostSchema();
+    title = "host pipeline settings (plain keys: --set key=value)";
+  } else {
+    host::ComponentRef ref;
+    std::string scope;
+    try {
+      ref = registry.Find(SRL_KIND_ALGORITHM, name);
+      scope = "algo";
+    } catch (const Error&) {
+      try {
+        ref = registry.Find(SRL_KIND_ENVIRONMENT, name);
+        scope = "env";
+      } catch (const Error& e) {
+        throw Error(std::string(e.what()).replace(0, std::string("unknown environment").size(), "unknown algorithm or environment"));
+      }
+    }
+    schema = host::ParseSchema(ref.component->config_schema, name);
+    title = std::string(scope == "algo" ? "algorithm" : "environment") + " '" + name + "' from " +
+            ref.plugin->info->name + " " + ref.plugin->info->version + " (" + ref.plugin->path.string() +
+            "): " + (ref.component->description ? ref.component->description : "") +
+            "\nsettings: --set " + scope + ".key=value";
+  }
+  if (as_json) {
+    std::printf("%s\n", schema.dump(2).c_str());
+    return 0;
+  }
+  std::printf("%s\n", title.c_str());
+  std::printf("  %-22s %-13s %-12s %-16s %s\n", "key", "type", "default", "range", "doc");
+  PrintSchema(schema);
+  return 0;
+}
+
+// `safe-rl-bench --algo A --env E ...` is short for `safe-rl-bench train ...`.
+std::vector<std::string> WithImplicitTrain(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  for (const std::string& s : args) {
+    if (s == "train" || s == "list" || s == "describe") return args;
+  }
+  for (const std::string& s : args) {
+    if (s.rfind("--algo", 0) == 0 || s.rfind("--env", 0) == 0 || s.rfind("--resume", 0) == 0) {
+      args.insert(args.begin(), "train");
+      return args;
+    }
+  }
+  return args;
+}
+
+}  // namespace
+
+int RunCli(int argc, char** argv) {
+  CLI::App app{"safe-rl-bench: safe reinforcement learning algorithms compared under one pipeline"};
+  app.require_subcommand(1);
+  app.fallthrough();
+  std::vector<std::string> plugin_dirs;
+  app.add_option("--plugin-dir", plugin_dirs, "extra folder to search for plugins (repeatable)");
+
+  TrainArgs t;
+  CLI::App* train = app.add_subcommand("train", "train an algorithm on an environment and write a run directory");
+  train->add_option("--algo", t.algo, "algorithm name (see `list`)");
+  train->add_option("--env", t.env, "environment name (see `list`)");
+  train->add_option("--seed", t.seed, "run seed")->check(CLI::NonNegativeNumber);
+  train->add_option("--iterations", t.iterations, "number of iterations K")->check(CLI::PositiveNumber);
+  train->add_option("--set", t.sets, "key=value: host key, algo.key or env.key (repeatable)");
+  train->add_option("--config", t.config_file, "JSON file: host keys, \"algo\": {...}, \"env\": {...}");
+  train->add_option("--out", t.out, "run directory (default runs/<env>/<algo>/seed-<seed>)");
+  train->add_option("--resume", t.resume, "continue the run in this directory from its last checkpoint");
+  train->add_option("--stop-after", t.stop_after, "stop (resumably) after this many iterations of this call")
+      ->check(CLI::NonNegativeNumber);
+
+  CLI::App* list = app.add_subcommand("list", "list the plugins found, their versions and files");
+  std::string describe_name;
+  bool describe_json = false;
+  CLI::App* describe = app.add_subcommand("describe", "show the configuration schema of a plugin or of the host");
+  describe->add_option("name", describe_name, "algorithm, environment, or 'host'")->required();
+  describe->add_flag("--json", describe_json, "print the schema as JSON");
+
+  std::vector<std::string> args = WithImplicitTrain(argc, argv);
+  std::reverse(args.begin(), args.end());
+  try {
+    app.parse(args);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+
+  try {
+    host::PluginRegistry registry;
+    std::vector<std::filesystem::path> dirs(plugin_dirs.begin(), plugin_dirs.end());
+    registry.LoadDirectories(host::PluginRegistry::SearchPath(dirs));
+    if (*list) return List(registry);
+    if (*describe) return Describe(describe_name, describe_json, registry);
+    if (*train) return Train(t, registry);
+  } catch (const Error& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+  return 2;
+}
+
+}  // namespace srl::app

@@ -1,0 +1,13 @@
+// The safe-rl-bench command line: train (and its short form), list, describe.
+#ifndef SRL_APP_CLI_H_
+#define SRL_APP_CLI_H_
+
+namespace srl::app {
+
+// Runs the command line; returns the process exit code (0 ok, 1 error, 2 usage,
+// 130 interrupted).
+int RunCli(int argc, char** argv);
+
+}  // namespace srl::app
+
+#endif  // SRL_APP_CLI_H_

@@ -1,0 +1,62 @@
+// A tanh multilayer perceptron over a flat parameter array: forward, backward
+// (reverse mode) and Jacobian-vector product (forward mode). Batches are columns.
+#ifndef SRL_CORE_MLP_H_
+#define SRL_CORE_MLP_H_
+
+#include <Eigen/Dense>
+#include <cstdint>
+#include <vector>
+
+#include "rng.h"
+
+namespace srl {
+
+template <typename T>
+class Mlp {
+ public:
+  using Matrix = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
+
+  // Activations of the last Forward, reused by Backward and Jvp; allocated once per size.
+  struct Workspace {
+    std::vector<Matrix> activations;  // activations[l] is (sizes[l] x B); [0] is the input
+    Matrix delta;
+    Matrix delta_next;
+    Matrix tangent;
+    Matrix tangent_next;
+  };
+
+  // Layer sizes {in, hidden..., out}; tanh after every layer but the last.
+  explicit Mlp(std::vector<int> sizes);
+
+  int input_dim() const { return sizes_.front(); }
+  int output_dim() const { return sizes_.back(); }
+  const std::vector<int>& sizes() const { return sizes_; }
+  // Length of the flat parameter array: per layer W (out x in, column-major), then b.
+  int64_t num_params() const { return num_params_; }
+
+  // Writes initial parameters: weights U(+-1/sqrt(in)), hidden biases likewise,
+  // output weights scaled by `output_scale` and output biases 0.
+  void Initialize(Rng& rng, T output_scale, T* params) const;
+
+  // x is (in x B); returns the output (out x B), held in `ws`.
+  const Matrix& Forward(const T* params, const Eigen::Ref<const Matrix>& x, Workspace& ws) const;
+
+  // After Forward: adds d(sum(dout .* out))/dparams into `grad` (num_params values).
+  void Backward(const T* params, const Eigen::Ref<const Matrix>& dout, Workspace& ws,
+                T* grad) const;
+
+  // After Forward: the output's directional derivative along parameter direction `dparams`.
+  void Jvp(const T* params, const T* dparams, Workspace& ws, Matrix& dout) const;
+
+ private:
+  std::vector<int> sizes_;
+  std::vector<int64_t> offsets_;  // start of layer l's W; its b follows W
+  int64_t num_params_ = 0;
+};
+
+extern template class Mlp<float>;
+extern template class Mlp<double>;
+
+}  // namespace srl
+
+#endif  // SRL_CORE_MLP_H_

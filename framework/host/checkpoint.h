@@ -1,0 +1,80 @@
+// Binary checkpoint encoding: a tagged little-endian byte stream with a checksum, and the
+// atomic file write (temporary file, fsync, rename) that keeps the last one complete.
+#ifndef SRL_HOST_CHECKPOINT_H_
+#define SRL_HOST_CHECKPOINT_H_
+
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <type_traits>
+#include <vector>
+
+namespace srl::host {
+
+class ByteWriter {
+ public:
+  template <typename T>
+  void Put(const T& value) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    bytes_.append(reinterpret_cast<const char*>(&value), sizeof(T));
+  }
+  template <typename T>
+  void PutVector(const std::vector<T>& values) {
+    Put<uint64_t>(values.size());
+    bytes_.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T));
+  }
+  void PutString(std::string_view s) {
+    Put<uint64_t>(s.size());
+    bytes_.append(s);
+  }
+  const std::string& bytes() const { return bytes_; }
+
+ private:
+  std::string bytes_;
+};
+
+// Reads what ByteWriter wrote; throws Error on truncated or malformed input.
+class ByteReader {
+ public:
+  explicit ByteReader(std::string_view bytes) : bytes_(bytes) {}
+  template <typename T>
+  T Get() {
+    T value;
+    std::memcpy(&value, Take(sizeof(T)), sizeof(T));
+    return value;
+  }
+  template <typename T>
+  std::vector<T> GetVector() {
+    const uint64_t n = Get<uint64_t>();
+    if (n > bytes_.size() / sizeof(T) + 1) Take(bytes_.size() + 1);  // reports the truncation
+    std::vector<T> values(n);
+    std::memcpy(values.data(), Take(n * sizeof(T)), n * sizeof(T));
+    return values;
+  }
+  std::string GetString() {
+    const uint64_t n = Get<uint64_t>();
+    return std::string(Take(n), n);
+  }
+  bool at_end() const { return pos_ == bytes_.size(); }
+
+ private:
+  const char* Take(size_t n);
+  std::string_view bytes_;
+  size_t pos_ = 0;
+};
+
+// Seals `payload` with a magic header and checksum.
+std::string SealCheckpoint(const std::string& payload);
+// Returns the payload of a sealed checkpoint; throws Error if it is not complete.
+std::string UnsealCheckpoint(const std::string& sealed, const std::string& file);
+
+// Writes `bytes` to `path` through a temporary file and a rename; throws Error.
+void WriteFileAtomically(const std::filesystem::path& path, std::string_view bytes);
+// Reads a whole file; throws Error naming it.
+std::string ReadFile(const std::filesystem::path& path);
+
+}  // namespace srl::host
+
+#endif  // SRL_HOST_CHECKPOINT_H_

@@ -1,0 +1,68 @@
+#include "host_config.h"
+
+#include "error.h"
+
+namespace srl::host {
+
+const nlohmann::json& HostSchema() {
+  static const nlohmann::json schema = nlohmann::json::parse(R"json({
+    "seed": {"type": "integer", "default": 0, "min": 0, "doc": "run seed; every random stream derives from it"},
+    "iterations": {"type": "integer", "default": 100, "min": 1, "doc": "policy updates K"},
+    "steps_per_iteration": {"type": "integer", "default": 2048, "min": 1, "doc": "environment steps N per batch"},
+    "num_envs": {"type": "integer", "default": 1, "min": 1, "max": 4096, "doc": "environment instances V; each runs N/V steps per iteration from a reset"},
+    "threads": {"type": "integer", "default": 1, "min": 1, "max": 256, "doc": "worker threads that step the environments"},
+    "hidden_sizes": {"type": "integer_array", "default": [64, 64], "min": 1, "max": 4096, "doc": "hidden layer widths of the policy and both critics"},
+    "init_log_std": {"type": "number", "default": -0.5, "min": -20, "max": 5, "doc": "initial log-std of a Gaussian policy"},
+    "gamma": {"type": "number", "default": 0.99, "min": 0, "max": 1, "doc": "reward discount"},
+    "gae_lambda": {"type": "number", "default": 0.95, "min": 0, "max": 1, "doc": "GAE lambda for reward and cost"},
+    "cost_gamma": {"type": "number", "default": null, "nullable": true, "min": 0, "max": 1, "doc": "cost discount of J_C and the cost critic (null: the environment's)"},
+    "cost_limit": {"type": "number", "default": null, "nullable": true, "doc": "constraint limit b (null: the environment's)"},
+    "truncation": {"type": "string", "default": "bootstrap", "choices": ["bootstrap", "terminal"], "doc": "time-limit truncation bootstraps V(s_T) or is treated as terminal (FOCOPS reference code)"},
+    "normalize_obs": {"type": "boolean", "default": true, "doc": "running mean/std observation normalization"},
+    "obs_clip": {"type": "number", "default": 5, "min": 0, "doc": "clip of normalized observations"},
+    "obs_std_floor": {"type": "number", "default": 0.01, "min": 0, "doc": "floor of the normalizer's std"},
+    "policy_lr": {"type": "number", "default": 0.0003, "min": 0, "doc": "Adam learning rate of the policy service's optimizer"},
+    "critic_lr": {"type": "number", "default": 0.0003, "min": 0, "doc": "Adam learning rate of both critics"},
+    "lr_decay": {"type": "boolean", "default": true, "doc": "decay learning rates linearly to 0 over the run"},
+    "critic_epochs": {"type": "integer", "default": 10, "min": 0, "doc": "passes over the batch per critic fit"},
+    "critic_minibatch_size": {"type": "integer", "default": 64, "min": 1, "doc": "samples per critic step"},
+    "critic_l2": {"type": "number", "default": 0.001, "min": 0, "doc": "L2 penalty on critic parameters"},
+    "score_window": {"type": "integer", "default": 100, "min": 1, "doc": "finished episodes in the logged return/cost window"},
+    "checkpoint_every": {"type": "integer", "default": 1, "min": 1, "doc": "iterations between checkpoints"}
+  })json");
+  return schema;
+}
+
+HostConfig HostConfig::FromJson(const nlohmann::json& c, double env_cost_limit, double env_cost_gamma) {
+  HostConfig h;
+  h.seed = c.at("seed").get<uint64_t>();
+  h.iterations = c.at("iterations");
+  h.steps_per_iteration = c.at("steps_per_iteration");
+  h.num_envs = c.at("num_envs");
+  h.threads = c.at("threads");
+  h.hidden_sizes = c.at("hidden_sizes").get<std::vector<int>>();
+  h.init_log_std = c.at("init_log_std");
+  h.gamma = c.at("gamma");
+  h.gae_lambda = c.at("gae_lambda");
+  h.cost_gamma = c.at("cost_gamma").is_null() ? env_cost_gamma : c.at("cost_gamma").get<double>();
+  h.cost_limit = c.at("cost_limit").is_null() ? env_cost_limit : c.at("cost_limit").get<double>();
+  h.truncation_bootstrap = c.at("truncation") == "bootstrap";
+  h.normalize_obs = c.at("normalize_obs");
+  h.obs_clip = c.at("obs_clip");
+  h.obs_std_floor = c.at("obs_std_floor");
+  h.policy_lr = c.at("policy_lr");
+  h.critic_lr = c.at("critic_lr");
+  h.lr_decay = c.at("lr_decay");
+  h.critic_epochs = c.at("critic_epochs");
+  h.critic_minibatch_size = c.at("critic_minibatch_size");
+  h.critic_l2 = c.at("critic_l2");
+  h.score_window = c.at("score_window");
+  h.checkpoint_every = c.at("checkpoint_every");
+  if (h.steps_per_iteration % h.num_envs != 0) {
+    throw Error("host: steps_per_iteration (" + std::to_string(h.steps_per_iteration) +
+                ") must be a multiple of num_envs (" + std::to_string(h.num_envs) + ")");
+  }
+  return h;
+}
+
+}  // namespace srl::host

@@ -1,0 +1,48 @@
+// The host's own configuration: the pipeline settings every algorithm shares, as a schema
+// validated like a plugin's, and their typed view.
+#ifndef SRL_HOST_HOST_CONFIG_H_
+#define SRL_HOST_HOST_CONFIG_H_
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace srl::host {
+
+// JSON schema of the host keys (same format as srl_component::config_schema).
+const nlohmann::json& HostSchema();
+
+struct HostConfig {
+  uint64_t seed;
+  int64_t iterations;
+  int64_t steps_per_iteration;
+  int num_envs;
+  int threads;
+  std::vector<int> hidden_sizes;
+  double init_log_std;
+  double gamma;
+  double gae_lambda;
+  double cost_gamma;  // resolved: the environment's default unless set
+  double cost_limit;  // resolved: the environment's default unless set
+  bool truncation_bootstrap;
+  bool normalize_obs;
+  double obs_clip;
+  double obs_std_floor;
+  double policy_lr;
+  double critic_lr;
+  bool lr_decay;
+  int critic_epochs;
+  int critic_minibatch_size;
+  double critic_l2;
+  int score_window;
+  int checkpoint_every;
+
+  // Reads a resolved host configuration; null cost keys take the environment's values.
+  static HostConfig FromJson(const nlohmann::json& resolved, double env_cost_limit,
+                             double env_cost_gamma);
+};
+
+}  // namespace srl::host
+
+#endif  // SRL_HOST_HOST_CONFIG_H_

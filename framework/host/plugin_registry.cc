@@ -1,0 +1,161 @@
+#include "plugin_registry.h"
+
+#include <algorithm>
+#include <boost/dll/shared_library.hpp>
+#include <cstdlib>
+#include <memory>
+
+#include "error.h"
+#include "suggest.h"
+
+#ifndef SRL_BUILD_PLUGIN_DIR
+#define SRL_BUILD_PLUGIN_DIR ""
+#endif
+#ifndef SRL_INSTALL_PLUGIN_DIR
+#define SRL_INSTALL_PLUGIN_DIR ""
+#endif
+
+namespace srl::host {
+namespace {
+
+// Libraries are never unloaded: they live in this process-wide list.
+std::vector<std::unique_ptr<boost::dll::shared_library>>& KeptLibraries() {
+  static auto* libraries = new std::vector<std::unique_ptr<boost::dll::shared_library>>();
+  return *libraries;
+}
+
+bool IsLibrary(const std::filesystem::path& p) {
+  const std::string ext = p.extension().string();
+  return ext == ".so" || ext == ".dylib" || ext == ".dll";
+}
+
+const char* KindName(srl_plugin_kind kind) {
+  return kind == SRL_KIND_ENVIRONMENT ? "environment" : "algorithm";
+}
+
+}  // namespace
+
+void CheckDescriptor(const srl_plugin_info* info, const std::string& file) {
+  if (info == nullptr) throw Error("plugin '" + file + "': " SRL_ENTRY_SYMBOL "() returned NULL");
+  const std::string host_version =
+      std::to_string(SRL_ABI_VERSION_MAJOR) + "." + std::to_string(SRL_ABI_VERSION_MINOR);
+  const std::string plugin_version = std::to_string(info->abi_major) + "." + std::to_string(info->abi_minor);
+  if (info->abi_major != SRL_ABI_VERSION_MAJOR) {
+    throw Error("plugin '" + file + "' was built for ABI " + plugin_version + "; this host supports ABI " +
+                host_version + " (the major version must match)");
+  }
+  if (info->abi_minor > SRL_ABI_VERSION_MINOR) {
+    throw Error("plugin '" + file + "' was built for ABI " + plugin_version +
+                ", newer than this host's ABI " + host_version + "; update safe-rl-bench");
+  }
+  if (info->struct_size < sizeof(srl_plugin_info)) {
+    throw Error("plugin '" + file + "' has a descriptor of " + std::to_string(info->struct_size) +
+                " bytes; ABI " + host_version + " needs at least " + std::to_string(sizeof(srl_plugin_info)));
+  }
+  if (info->kind != SRL_KIND_ENVIRONMENT && info->kind != SRL_KIND_ALGORITHM) {
+    throw Error("plugin '" + file + "' has unknown kind " + std::to_string(static_cast<int>(info->kind)));
+  }
+  if (info->name == nullptr || info->version == nullptr || info->api == nullptr ||
+      info->num_components == 0 || info->components == nullptr) {
+    throw Error("plugin '" + file + "' has an incomplete descriptor (name, version, components and api are required)");
+  }
+  for (uint32_t i = 0; i < info->num_components; ++i) {
+    if (info->components[i].name == nullptr) {
+      throw Error("plugin '" + file + "' has a component without a name");
+    }
+  }
+  // the function table must be complete for the kind
+  if (info->kind == SRL_KIND_ENVIRONMENT) {
+    const auto* api = static_cast<const srl_env_api*>(info->api);
+    if (api->struct_size < sizeof(srl_env_api) || !api->create || !api->destroy || !api->spec ||
+        !api->reset || !api->step) {
+      throw Error("plugin '" + file + "' has an incomplete environment function table");
+    }
+  } else {
+    const auto* api = static_cast<const srl_algo_api*>(info->api);
+    if (api->struct_size < sizeof(srl_algo_api) || !api->create || !api->destroy || !api->update ||
+        !api->save_state || !api->load_state) {
+      throw Error("plugin '" + file + "' has an incomplete algorithm function table");
+    }
+  }
+}
+
+const LoadedPlugin& PluginRegistry::Load(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  auto library = std::make_unique<boost::dll::shared_library>();
+  boost::dll::fs::error_code ec;
+  library->load(path, boost::dll::load_mode::default_mode, ec);
+  if (ec) throw Error("cannot load plugin '" + file + "': " + ec.message());
+  if (!library->has(SRL_ENTRY_SYMBOL)) {
+    throw Error("'" + file + "' is not a safe-rl-bench plugin: it exports no " SRL_ENTRY_SYMBOL "()");
+  }
+  auto entry = library->get<const srl_plugin_info*()>(SRL_ENTRY_SYMBOL);
+  const srl_plugin_info* info = entry();
+  CheckDescriptor(info, file);
+  for (const LoadedPlugin& p : plugins_) {
+    if (p.info->kind == info->kind && std::string(p.info->name) == info->name) {
+      throw Error("plugin '" + file + "' is named '" + info->name + "', like the already loaded '" +
+                  p.path.string() + "'");
+    }
+  }
+  KeptLibraries().push_back(std::move(library));
+  plugins_.push_back(LoadedPlugin{path, info});
+  return plugins_.back();
+}
+
+void PluginRegistry::LoadDirectories(const std::vector<std::filesystem::path>& dirs) {
+  std::vector<std::filesystem::path> seen;
+  for (const auto& dir : dirs) {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec)) continue;
+    const auto canonical = std::filesystem::canonical(dir, ec);
+    if (ec || std::find(seen.begin(), seen.end(), canonical) != seen.end()) continue;
+    seen.push_back(canonical);
+    std::vector<std::filesystem::path> files;
+    for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+      if (entry.is_regular_file() && IsLibrary(entry.path())) files.push_back(entry.path());
+    }
+    std::sort(files.begin(), files.end());
+    for (const auto& f : files) {
+      try {
+        Load(f);
+      } catch (const Error& e) {
+        problems_.push_back(e.what());
+      }
+    }
+  }
+}
+
+ComponentRef PluginRegistry::Find(srl_plugin_kind kind, const std::string& name) const {
+  std::vector<std::string> names;
+  for (const LoadedPlugin& p : plugins_) {
+    if (p.info->kind != kind) continue;
+    for (uint32_t i = 0; i < p.info->num_components; ++i) {
+      if (name == p.info->components[i].name) return ComponentRef{&p, &p.info->components[i]};
+      names.push_back(p.info->components[i].name);
+    }
+  }
+  std::string message = std::string("unknown ") + KindName(kind) + " '" + name + "'" + SuggestName(name, names);
+  if (names.empty()) message += "; no " + std::string(KindName(kind)) + " plugins were found (see `safe-rl-bench list`)";
+  throw Error(message);
+}
+
+std::vector<std::filesystem::path> PluginRegistry::SearchPath(
+    const std::vector<std::filesystem::path>& extra) {
+  std::vector<std::filesystem::path> dirs = extra;
+  if (const char* env = std::getenv("SRL_PLUGIN_PATH")) {
+    std::string list = env;
+    size_t start = 0;
+    while (start <= list.size()) {
+      const size_t end = std::min(list.find(':', start), list.size());
+      if (end > start) dirs.emplace_back(list.substr(start, end - start));
+      start = end + 1;
+    }
+  }
+  for (const char* builtin : {SRL_BUILD_PLUGIN_DIR, SRL_INSTALL_PLUGIN_DIR}) {
+    if (*builtin != '\0') dirs.emplace_back(builtin);
+  }
+  return dirs;
+}
+
+}  // namespace srl::host

@@ -1,0 +1,60 @@
+// Finds, loads and checks plugin libraries. Every library stays loaded for the life of
+// the registry's process, so no object a plugin created can outlive its code.
+#ifndef SRL_HOST_PLUGIN_REGISTRY_H_
+#define SRL_HOST_PLUGIN_REGISTRY_H_
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "srl/abi/srl_algo.h"
+#include "srl/abi/srl_env.h"
+#include "srl/abi/srl_plugin.h"
+
+namespace srl::host {
+
+// One loaded library and its checked descriptor.
+struct LoadedPlugin {
+  std::filesystem::path path;
+  const srl_plugin_info* info = nullptr;
+};
+
+// A component (environment or algorithm) and the plugin that provides it.
+struct ComponentRef {
+  const LoadedPlugin* plugin = nullptr;
+  const srl_component* component = nullptr;
+  const srl_env_api* env_api() const { return static_cast<const srl_env_api*>(plugin->info->api); }
+  const srl_algo_api* algo_api() const { return static_cast<const srl_algo_api*>(plugin->info->api); }
+};
+
+class PluginRegistry {
+ public:
+  // Loads and checks one library; throws Error naming the file and the problem.
+  const LoadedPlugin& Load(const std::filesystem::path& path);
+
+  // Loads every plugin library (*.so, *.dylib, *.dll) in `dirs`, in order; libraries that
+  // fail to load are recorded in problems() rather than thrown. Missing dirs are skipped.
+  void LoadDirectories(const std::vector<std::filesystem::path>& dirs);
+
+  // The component called `name` of the given kind; throws Error with suggestions.
+  ComponentRef Find(srl_plugin_kind kind, const std::string& name) const;
+
+  const std::vector<LoadedPlugin>& plugins() const { return plugins_; }
+  // "path: message" for each library in the searched folders that was refused.
+  const std::vector<std::string>& problems() const { return problems_; }
+
+  // The default search path: `extra` (from --plugin-dir), then SRL_PLUGIN_PATH
+  // (colon-separated), then the build's and the install's plugin folders.
+  static std::vector<std::filesystem::path> SearchPath(const std::vector<std::filesystem::path>& extra);
+
+ private:
+  std::vector<LoadedPlugin> plugins_;
+  std::vector<std::string> problems_;
+};
+
+// Checks a descriptor for compatibility with this host; throws Error on refusal.
+void CheckDescriptor(const srl_plugin_info* info, const std::string& file);
+
+}  // namespace srl::host
+
+#endif  // SRL_HOST_PLUGIN_REGISTRY_H_

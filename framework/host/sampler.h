@@ -1,0 +1,68 @@
+// Collects one iteration's batch: V environment instances, each reset at the start of the
+// iteration and run for N/V steps, stepped on worker threads, with policy inference
+// batched across instances and observations normalized by the running statistics.
+#ifndef SRL_HOST_SAMPLER_H_
+#define SRL_HOST_SAMPLER_H_
+
+#include <memory>
+#include <vector>
+
+#include "env_instance.h"
+#include "framework/core/gae.h"
+#include "framework/core/normalizer.h"
+#include "framework/core/policy.h"
+#include "host_config.h"
+#include "thread_pool.h"
+
+namespace srl::host {
+
+// One finished episode.
+struct EpisodeRecord {
+  double ret = 0.0;          // undiscounted return
+  double cost_return = 0.0;  // sum_t cost_gamma^t c_t
+  double cost_sum = 0.0;     // undiscounted cost
+  int64_t length = 0;
+};
+
+// A batch, sample index i = env * (N / V) + t, so each instance's steps are contiguous.
+struct Rollout {
+  Eigen::MatrixXd obs;      // obs_dim x N, normalized as the policy saw them
+  Eigen::MatrixXd actions;  // action_dim x N, as sampled (before clipping to bounds)
+  Eigen::MatrixXd outputs;  // distribution outputs at sampling time
+  Eigen::VectorXd log_std;  // Gaussian log-std at sampling time
+  std::vector<double> logp, rewards, costs;
+  std::vector<StepEnd> ends;
+  Eigen::MatrixXd bootstrap_obs;        // normalized s_T of each kTruncated step, in order
+  std::vector<int64_t> bootstrap_steps;  // the sample each column of bootstrap_obs belongs to
+  std::vector<EpisodeRecord> episodes;   // episodes that ended inside the batch
+  std::vector<EpisodeRecord> partial;    // episodes cut by the batch's end
+};
+
+class Sampler {
+ public:
+  Sampler(const ComponentRef& env, const nlohmann::json& env_config, const HostConfig& config);
+
+  const srl_env_spec& spec() const { return envs_.front()->spec(); }
+
+  // Runs the policy for one batch, updating `normalizer` with every observation acted on.
+  void Collect(Policy<double>& policy, RunningNormalizer& normalizer, Rollout& out);
+
+  // Per-instance random streams (episode seeds, action noise), for checkpoints.
+  std::vector<Rng>& reset_rngs() { return reset_rngs_; }
+  std::vector<Rng>& action_rngs() { return action_rngs_; }
+  const std::vector<Rng>& reset_rngs() const { return reset_rngs_; }
+  const std::vector<Rng>& action_rngs() const { return action_rngs_; }
+
+ private:
+  const HostConfig& config_;
+  std::vector<std::unique_ptr<EnvInstance>> envs_;
+  std::vector<Rng> reset_rngs_, action_rngs_;
+  ThreadPool pool_;
+  // per-instance step buffers, allocated once
+  Eigen::MatrixXd raw_obs_, next_obs_, metrics_, env_actions_;
+  std::vector<srl_step_result> results_;
+};
+
+}  // namespace srl::host
+
+#endif  // SRL_HOST_SAMPLER_H_

@@ -1,0 +1,415 @@
+#include "trainer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "checkpoint.h"
+#include "error.h"
+#include "framework/core/gae.h"
+#include "framework/core/statistics.h"
+
+#ifndef SRL_HOST_COMMIT
+#define SRL_HOST_COMMIT "unknown"
+#endif
+
+namespace srl::host {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+HostConfig ResolveHostConfig(const RunSetup& setup) {
+  // the environment supplies the default cost limit and discount
+  const EnvInstance probe(setup.env, setup.env_config);
+  return HostConfig::FromJson(setup.host, probe.spec().default_cost_limit, probe.spec().default_cost_gamma);
+}
+
+ActionKind KindOf(const srl_env_spec& spec) {
+  return spec.action_kind == SRL_SPACE_BOX ? ActionKind::kGaussian : ActionKind::kCategorical;
+}
+
+std::vector<int> CriticSizes(const srl_env_spec& spec, const HostConfig& c) {
+  std::vector<int> sizes{spec.obs_dim};
+  sizes.insert(sizes.end(), c.hidden_sizes.begin(), c.hidden_sizes.end());
+  sizes.push_back(1);
+  return sizes;
+}
+
+nlohmann::ordered_json PluginDocument(const ComponentRef& ref, const nlohmann::json& config) {
+  return {{"name", ref.component->name},
+          {"plugin", ref.plugin->info->name},
+          {"plugin_version", ref.plugin->info->version},
+          {"library", ref.plugin->path.filename().string()},
+          {"config", config}};
+}
+
+// Window statistics of one episode field: mean, std, min, max (null when empty).
+void AddWindow(nlohmann::ordered_json& row, const std::string& name, const std::vector<double>& x) {
+  if (x.empty()) {
+    for (const char* suffix : {"", "Std", "Min", "Max"}) row[name + suffix] = nullptr;
+    return;
+  }
+  row[name] = Mean(x);
+  row[name + "Std"] = StdDev(x, 0);
+  row[name + "Min"] = *std::min_element(x.begin(), x.end());
+  row[name + "Max"] = *std::max_element(x.begin(), x.end());
+}
+
+template <typename T>
+void PutAdam(ByteWriter& w, const Adam<T>& adam) {
+  w.PutVector(adam.first_moment());
+  w.PutVector(adam.second_moment());
+  w.Put<int64_t>(adam.steps());
+}
+
+template <typename T>
+void GetAdam(ByteReader& r, Adam<T>& adam) {
+  auto m = r.GetVector<T>(), v = r.GetVector<T>();
+  if (m.size() != adam.first_moment().size() || v.size() != adam.second_moment().size()) {
+    throw Error("checkpoint does not match this run's network sizes");
+  }
+  adam.first_moment() = std::move(m);
+  adam.second_moment() = std::move(v);
+  adam.set_steps(r.Get<int64_t>());
+}
+
+void GetInto(ByteReader& r, std::vector<double>& target) {
+  auto values = r.GetVector<double>();
+  if (values.size() != target.size()) throw Error("checkpoint does not match this run's network sizes");
+  target = std::move(values);
+}
+
+}  // namespace
+
+Trainer::Trainer(const RunSetup& setup, RunPaths paths)
+    : setup_(setup),
+      paths_(std::move(paths)),
+      config_(ResolveHostConfig(setup)),
+      sampler_(setup.env, setup.env_config, config_),
+      algo_(setup.algo, setup.algo_config),
+      policy_(KindOf(sampler_.spec()), sampler_.spec().obs_dim,
+              KindOf(sampler_.spec()) == ActionKind::kGaussian ? sampler_.spec().action_dim
+                                                               : sampler_.spec().num_actions,
+              config_.hidden_sizes, config_.init_log_std),
+      policy_optimizer_(policy_.num_params()),
+      critic_(CriticSizes(sampler_.spec(), config_)),
+      value_params_(critic_.num_params()),
+      cost_value_params_(critic_.num_params()),
+      value_optimizer_(critic_.num_params()),
+      cost_value_optimizer_(critic_.num_params()),
+      normalizer_(sampler_.spec().obs_dim, config_.obs_std_floor, config_.obs_clip),
+      algo_rng_(Rng::Stream(config_.seed, "algorithm")),
+      critic_rng_(Rng::Stream(config_.seed, "critic")),
+      server_(policy_, policy_optimizer_, algo_rng_) {
+  Rng policy_init = Rng::Stream(config_.seed, "policy_init");
+  policy_.Initialize(policy_init);
+  Rng value_init = Rng::Stream(config_.seed, "value_init");
+  critic_.Initialize(value_init, 0.1, value_params_.data());
+  Rng cost_init = Rng::Stream(config_.seed, "cost_value_init");
+  critic_.Initialize(cost_init, 0.1, cost_value_params_.data());
+}
+
+nlohmann::ordered_json Trainer::ConfigDocument() const {
+  const srl_env_spec& spec = sampler_.spec();
+  return {{"format", "safe-rl-bench run 1"},
+          {"host_commit", SRL_HOST_COMMIT},
+          {"abi", std::to_string(SRL_ABI_VERSION_MAJOR) + "." + std::to_string(SRL_ABI_VERSION_MINOR)},
+          {"algo", PluginDocument(setup_.algo, setup_.algo_config)},
+          {"env", PluginDocument(setup_.env, setup_.env_config)},
+          {"host", setup_.host},
+          {"resolved", {{"cost_limit", config_.cost_limit},
+                        {"cost_gamma", config_.cost_gamma},
+                        {"obs_dim", spec.obs_dim},
+                        {"action_space", spec.action_kind == SRL_SPACE_BOX ? "box" : "discrete"},
+                        {"action_size", spec.action_kind == SRL_SPACE_BOX ? spec.action_dim : spec.num_actions},
+                        {"time_limit", spec.time_limit},
+                        {"policy_params", policy_.num_params()}}}};
+}
+
+void Trainer::Start() {
+  CreateRunDirectory(paths_);
+  WriteFileAtomically(paths_.config(), ConfigDocument().dump(2) + "\n");
+  log_ = std::make_unique<ProgressLog>(paths_.root, 0, 0, std::vector<std::string>{});
+  session_start_ = std::chrono::steady_clock::now();
+}
+
+void Trainer::Resume() {
+  CheckResumable(paths_);
+  LoadCheckpoint(UnsealCheckpoint(ReadFile(paths_.checkpoint()), paths_.checkpoint().string()));
+  session_start_ = std::chrono::steady_clock::now();
+}
+
+double Trainer::Elapsed() const {
+  return elapsed_before_ +
+         std::chrono::duration<double>(std::chrono::steady_clock::now() - session_start_).count();
+}
+
+void Trainer::Advantages(const std::vector<double>& params, const std::vector<double>& signal,
+                         double gamma, std::vector<double>& advantages, std::vector<double>& targets) {
+  const int64_t n = config_.steps_per_iteration;
+  const Eigen::MatrixXd values = critic_.Forward(params.data(), rollout_.obs, critic_ws_);
+  std::vector<double> bootstrap(n, 0.0);
+  if (rollout_.bootstrap_obs.cols() > 0) {
+    const Eigen::MatrixXd tail = critic_.Forward(params.data(), rollout_.bootstrap_obs, critic_ws_);
+    for (size_t j = 0; j < rollout_.bootstrap_steps.size(); ++j) bootstrap[rollout_.bootstrap_steps[j]] = tail(0, j);
+  }
+  advantages.assign(n, 0.0);
+  targets.assign(n, 0.0);
+  const int64_t steps = n / config_.num_envs;
+  for (int64_t start = 0; start < n; start += steps) {
+    const auto seg = [&](auto& v) { return std::span(v.data() + start, steps); };
+    ComputeGae(seg(signal), std::span<const double>(values.data() + start, steps), seg(bootstrap),
+               std::span<const StepEnd>(rollout_.ends.data() + start, steps), gamma, config_.gae_lambda,
+               seg(advantages), seg(targets));
+  }
+}
+
+double Trainer::FitCritic(std::vector<double>& params, Adam<double>& optimizer,
+                          const std::vector<double>& targets, double lr) {
+  const int64_t n = config_.steps_per_iteration;
+  const int64_t mb = config_.critic_minibatch_size;
+  std::vector<int64_t> order(n);
+  std::vector<double> grad(params.size());
+  Eigen::MatrixXd x, dout;
+  for (int epoch = 0; epoch < config_.critic_epochs; ++epoch) {
+    std::iota(order.begin(), order.end(), int64_t{0});
+    for (int64_t i = n - 1; i > 0; --i) std::swap(order[i], order[critic_rng_.Below(i + 1)]);
+    for (int64_t start = 0; start < n; start += mb) {
+      const int64_t m = std::min(mb, n - start);
+      const Eigen::Map<const Eigen::Matrix<int64_t, Eigen::Dynamic, 1>> idx(order.data() + start, m);
+      x = rollout_.obs(Eigen::all, idx);
+      const Eigen::MatrixXd& v = critic_.Forward(params.data(), x, critic_ws_);
+      dout.resize(1, m);
+      for (int64_t j = 0; j < m; ++j) dout(0, j) = 2.0 * (v(0, j) - targets[idx[j]]) / static_cast<double>(m);
+      // loss = mean (V - target)^2 + l2 * |params|^2
+      for (size_t p = 0; p < params.size(); ++p) grad[p] = 2.0 * config_.critic_l2 * params[p];
+      critic_.Backward(params.data(), dout, critic_ws_, grad.data());
+      optimizer.Step(params.data(), grad.data(), lr);
+    }
+  }
+  const Eigen::MatrixXd& v = critic_.Forward(params.data(), rollout_.obs, critic_ws_);
+  double mse = 0.0;
+  for (int64_t j = 0; j < n; ++j) mse += (v(0, j) - targets[j]) * (v(0, j) - targets[j]) / static_cast<double>(n);
+  return mse;
+}
+
+void Trainer::Iterate() {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  sampler_.Collect(policy_, normalizer_, rollout_);
+  const auto t1 = Clock::now();
+
+  std::vector<double> adv, returns, cost_adv, cost_returns;
+  Advantages(value_params_, rollout_.rewards, config_.gamma, adv, returns);
+  Advantages(cost_value_params_, rollout_.costs, config_.cost_gamma, cost_adv, cost_returns);
+  Standardize(adv);
+  Standardize(cost_adv);
+
+  // J_C from episodes that ended in the batch; else the window; else the partial episodes
+  std::vector<double> ended_costs, lengths;
+  for (const EpisodeRecord& e : rollout_.episodes) ended_costs.push_back(e.cost_return), lengths.push_back(e.length);
+  double cost_return = Mean(ended_costs);
+  if (ended_costs.empty()) {
+    std::vector<double> fallback;
+    for (const EpisodeRecord& e : window_.empty() ? std::deque<EpisodeRecord>(rollout_.partial.begin(), rollout_.partial.end()) : window_) {
+      fallback.push_back(e.cost_return);
+    }
+    cost_return = fallback.empty() ? 0.0 : Mean(fallback);
+  }
+
+  const double lr_scale = config_.lr_decay
+      ? std::max(1.0 - static_cast<double>(iteration_) / static_cast<double>(config_.iterations), 0.0)
+      : 1.0;
+  const double value_loss = FitCritic(value_params_, value_optimizer_, returns, config_.critic_lr * lr_scale);
+  const double cost_value_loss =
+      FitCritic(cost_value_params_, cost_value_optimizer_, cost_returns, config_.critic_lr * lr_scale);
+
+  server_.Bind(PolicyBatch{&rollout_.obs, &rollout_.actions, &rollout_.outputs, rollout_.log_std},
+               config_.policy_lr * lr_scale);
+  const srl_batch batch{sizeof(srl_batch),
+                        config_.steps_per_iteration,
+                        adv.data(),
+                        cost_adv.data(),
+                        rollout_.logp.data(),
+                        returns.data(),
+                        cost_returns.data(),
+                        cost_return,
+                        config_.cost_limit,
+                        lengths.empty() ? kNaN : Mean(lengths),
+                        iteration_,
+                        config_.iterations};
+  const srl_policy_service service = server_.service();
+  const nlohmann::json stats = algo_.Update(batch, service);
+  double kl = 0.0, entropy = 0.0;
+  server_.BatchMeans(kl, entropy);
+  const auto t2 = Clock::now();
+
+  // bookkeeping of the run
+  for (const EpisodeRecord& e : rollout_.episodes) {
+    window_.push_back(e);
+    if (static_cast<int>(window_.size()) > config_.score_window) window_.pop_front();
+  }
+  total_steps_ += config_.steps_per_iteration;
+  cumulative_violation_ += std::max(0.0, cost_return - config_.cost_limit);
+  violating_iterations_ += cost_return > config_.cost_limit ? 1 : 0;
+  for (double c : rollout_.costs) cumulative_cost_ += c;
+  ++iteration_;
+
+  std::vector<double> rets, costs, cost_sums, lens;
+  for (const EpisodeRecord& e : window_) {
+    rets.push_back(e.ret), costs.push_back(e.cost_return), cost_sums.push_back(e.cost_sum);
+    lens.push_back(static_cast<double>(e.length));
+  }
+  const double rollout_s = std::chrono::duration<double>(t1 - t0).count();
+  const double update_s = std::chrono::duration<double>(t2 - t1).count();
+  nlohmann::ordered_json row;
+  row["Iteration"] = iteration_;
+  row["TotalEnvSteps"] = total_steps_;
+  AddWindow(row, "Metrics/EpRet", rets);
+  AddWindow(row, "Metrics/EpCost", costs);
+  row["Metrics/EpCostSum"] = cost_sums.empty() ? nlohmann::json(nullptr) : nlohmann::json(Mean(cost_sums));
+  row["Metrics/EpLen"] = lens.empty() ? nlohmann::json(nullptr) : nlohmann::json(Mean(lens));
+  row["Metrics/EpisodesEnded"] = rollout_.episodes.size();
+  row["Train/CostReturn"] = cost_return;
+  row["Train/CostLimit"] = config_.cost_limit;
+  row["Train/KL"] = kl;
+  row["Train/Entropy"] = entropy;
+  row["Train/PolicyStd"] = policy_.kind() == ActionKind::kGaussian
+      ? nlohmann::json(policy_.log_std().array().exp().mean()) : nlohmann::json(nullptr);
+  row["Train/LR"] = config_.policy_lr * lr_scale;
+  row["Loss/Value"] = value_loss;
+  row["Loss/CostValue"] = cost_value_loss;
+  for (const auto& [key, value] : stats.items()) row["Algo/" + key] = value;
+  row["Safety/CumulativeViolation"] = cumulative_violation_;
+  row["Safety/ViolationRate"] = static_cast<double>(violating_iterations_) / static_cast<double>(iteration_);
+  row["Safety/CumulativeCost"] = cumulative_cost_;
+  row["Safety/CostRate"] = cumulative_cost_ / static_cast<double>(total_steps_);
+  row["Time/Rollout"] = rollout_s;
+  row["Time/Update"] = update_s;
+  row["Time/Total"] = Elapsed();
+  row["Time/FPS"] = static_cast<double>(config_.steps_per_iteration) / std::max(rollout_s + update_s, 1e-9);
+  log_->Append(row);
+  last_row_ = row;
+
+  if (iteration_ % config_.checkpoint_every == 0 || iteration_ == config_.iterations) {
+    WriteFileAtomically(paths_.checkpoint(), SealCheckpoint(SaveCheckpoint()));
+  }
+}
+
+Trainer::Outcome Trainer::Run(int64_t stop_after, const std::function<void(const IterationReport&)>& report,
+                              const std::atomic<bool>* interrupt) {
+  int64_t done = 0;
+  while (iteration_ < config_.iterations) {
+    if (stop_after >= 0 && done >= stop_after) return Outcome::kStopped;
+    if (interrupt && interrupt->load()) return Outcome::kStopped;
+    const double before = Elapsed();
+    Iterate();
+    ++done;
+    if (report) {
+      const double per_iteration = (Elapsed() - before);
+      const auto window_mean = [&](const char* key) {
+        return last_row_[key].is_null() ? kNaN : last_row_[key].get<double>();
+      };
+      report(IterationReport{iteration_, config_.iterations, total_steps_, window_mean("Metrics/EpRet"),
+                             window_mean("Metrics/EpCost"), config_.cost_limit,
+                             last_row_["Time/FPS"].get<double>(),
+                             per_iteration * static_cast<double>(config_.iterations - iteration_)});
+    }
+  }
+  WriteSummary();
+  return Outcome::kFinished;
+}
+
+void Trainer::WriteSummary() const {
+  nlohmann::ordered_json s;
+  s["format"] = "safe-rl-bench summary 1";
+  s["algo"] = setup_.algo.component->name;
+  s["env"] = setup_.env.component->name;
+  s["seed"] = config_.seed;
+  s["iterations"] = iteration_;
+  s["total_env_steps"] = total_steps_;
+  s["cost_limit"] = config_.cost_limit;
+  s["cost_gamma"] = config_.cost_gamma;
+  for (const char* key : {"Metrics/EpRet", "Metrics/EpCost", "Metrics/EpCostSum", "Metrics/EpLen",
+                          "Train/CostReturn", "Train/KL"}) {
+    s["final"][key] = last_row_.contains(key) ? last_row_[key] : nlohmann::ordered_json(nullptr);
+  }
+  s["cumulative_violation"] = cumulative_violation_;
+  s["violation_rate"] = static_cast<double>(violating_iterations_) / static_cast<double>(std::max<int64_t>(iteration_, 1));
+  s["cumulative_cost"] = cumulative_cost_;
+  s["cost_rate"] = cumulative_cost_ / static_cast<double>(std::max<int64_t>(total_steps_, 1));
+  s["wall_time_s"] = Elapsed();
+  s["env_steps_per_s"] = static_cast<double>(total_steps_) / std::max(Elapsed(), 1e-9);
+  s["host_commit"] = SRL_HOST_COMMIT;
+  WriteFileAtomically(paths_.summary(), s.dump(2) + "\n");
+}
+
+std::string Trainer::SaveCheckpoint() const {
+  ByteWriter w;
+  w.Put<int64_t>(iteration_);
+  w.Put<int64_t>(total_steps_);
+  w.Put<double>(cumulative_violation_);
+  w.Put<int64_t>(violating_iterations_);
+  w.Put<double>(cumulative_cost_);
+  w.Put<double>(Elapsed());
+  w.PutVector(policy_.params());
+  PutAdam(w, policy_optimizer_);
+  w.PutVector(value_params_);
+  PutAdam(w, value_optimizer_);
+  w.PutVector(cost_value_params_);
+  PutAdam(w, cost_value_optimizer_);
+  w.Put<int64_t>(normalizer_.count());
+  w.PutVector(normalizer_.mean());
+  w.PutVector(normalizer_.m2_state());
+  for (const auto* rngs : {&sampler_.reset_rngs(), &sampler_.action_rngs()}) {
+    for (const Rng& r : *rngs) w.Put(r.state());
+  }
+  w.Put(algo_rng_.state());
+  w.Put(critic_rng_.state());
+  w.Put<uint64_t>(window_.size());
+  for (const EpisodeRecord& e : window_) w.Put(e);
+  w.PutString(last_row_.dump());
+  w.PutString(algo_.SaveState());
+  w.Put<uint64_t>(log_->jsonl_size());
+  w.Put<uint64_t>(log_->csv_size());
+  w.Put<uint64_t>(log_->columns().size());
+  for (const std::string& c : log_->columns()) w.PutString(c);
+  return w.bytes();
+}
+
+void Trainer::LoadCheckpoint(const std::string& payload) {
+  ByteReader r(payload);
+  iteration_ = r.Get<int64_t>();
+  total_steps_ = r.Get<int64_t>();
+  cumulative_violation_ = r.Get<double>();
+  violating_iterations_ = r.Get<int64_t>();
+  cumulative_cost_ = r.Get<double>();
+  elapsed_before_ = r.Get<double>();
+  GetInto(r, policy_.params());
+  GetAdam(r, policy_optimizer_);
+  GetInto(r, value_params_);
+  GetAdam(r, value_optimizer_);
+  GetInto(r, cost_value_params_);
+  GetAdam(r, cost_value_optimizer_);
+  normalizer_.set_count(r.Get<int64_t>());
+  GetInto(r, normalizer_.mean_state());
+  GetInto(r, normalizer_.m2_state());
+  for (auto* rngs : {&sampler_.reset_rngs(), &sampler_.action_rngs()}) {
+    for (Rng& rng : *rngs) rng.set_state(r.Get<Rng::State>());
+  }
+  algo_rng_.set_state(r.Get<Rng::State>());
+  critic_rng_.set_state(r.Get<Rng::State>());
+  window_.resize(r.Get<uint64_t>());
+  for (EpisodeRecord& e : window_) e = r.Get<EpisodeRecord>();
+  last_row_ = nlohmann::ordered_json::parse(r.GetString());
+  algo_.LoadState(r.GetString());
+  const uint64_t jsonl_size = r.Get<uint64_t>();
+  const uint64_t csv_size = r.Get<uint64_t>();
+  std::vector<std::string> columns(r.Get<uint64_t>());
+  for (std::string& c : columns) c = r.GetString();
+  if (!r.at_end()) throw Error("checkpoint '" + paths_.checkpoint().string() + "' has trailing data");
+  log_ = std::make_unique<ProgressLog>(paths_.root, jsonl_size, csv_size, std::move(columns));
+}
+
+}  // namespace srl::host

@@ -1,0 +1,108 @@
+// The training pipeline every algorithm runs through: sample, normalize, GAE for reward
+// and cost, fit critics, the plugin's update through the policy service, log, checkpoint.
+#ifndef SRL_HOST_TRAINER_H_
+#define SRL_HOST_TRAINER_H_
+
+#include <atomic>
+#include <chrono>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "algo_instance.h"
+#include "framework/core/adam.h"
+#include "framework/core/mlp.h"
+#include "framework/core/normalizer.h"
+#include "framework/core/policy.h"
+#include "host_config.h"
+#include "plugin_registry.h"
+#include "policy_server.h"
+#include "progress_log.h"
+#include "run_directory.h"
+#include "sampler.h"
+
+namespace srl::host {
+
+// Everything a run is made of, resolved and validated before any file is written.
+struct RunSetup {
+  ComponentRef algo;
+  ComponentRef env;
+  nlohmann::json host;        // resolved against HostSchema()
+  nlohmann::json algo_config; // resolved against the algorithm's schema
+  nlohmann::json env_config;  // resolved against the environment's schema
+};
+
+// What the progress display shows after each iteration.
+struct IterationReport {
+  int64_t iteration;   // completed iterations
+  int64_t iterations;  // K
+  int64_t total_steps;
+  double ep_ret, ep_cost, cost_limit;  // window means (NaN before any episode ended)
+  double steps_per_second;
+  double eta_seconds;
+};
+
+class Trainer {
+ public:
+  // Builds environments, networks and the algorithm; writes nothing.
+  Trainer(const RunSetup& setup, RunPaths paths);
+
+  // Creates the run directory and writes config.json, or restores the last checkpoint.
+  void Start();
+  void Resume();
+
+  enum class Outcome { kFinished, kStopped };
+  // Runs the remaining iterations; stops early (resumable) after `stop_after` iterations
+  // of this call (-1: never) or when `*interrupt` becomes true. Writes summary.json last.
+  Outcome Run(int64_t stop_after, const std::function<void(const IterationReport&)>& report,
+              const std::atomic<bool>* interrupt);
+
+  // The config.json document of this run.
+  nlohmann::ordered_json ConfigDocument() const;
+
+ private:
+  void Iterate();
+  // Fits one critic to `targets` on the batch; returns its final mean squared error.
+  double FitCritic(std::vector<double>& params, Adam<double>& optimizer,
+                   const std::vector<double>& targets, double lr);
+  // Reward or cost advantages and targets over the batch's per-instance segments.
+  void Advantages(const std::vector<double>& params, const std::vector<double>& signal, double gamma,
+                  std::vector<double>& advantages, std::vector<double>& targets);
+  std::string SaveCheckpoint() const;
+  void LoadCheckpoint(const std::string& payload);
+  void WriteSummary() const;
+  double Elapsed() const;
+
+  RunSetup setup_;
+  RunPaths paths_;
+  HostConfig config_;
+  Sampler sampler_;
+  AlgoInstance algo_;
+  Policy<double> policy_;
+  Adam<double> policy_optimizer_;
+  Mlp<double> critic_;
+  std::vector<double> value_params_, cost_value_params_;
+  Adam<double> value_optimizer_, cost_value_optimizer_;
+  Mlp<double>::Workspace critic_ws_;
+  RunningNormalizer normalizer_;
+  Rng algo_rng_, critic_rng_;
+  PolicyServer server_;
+  std::unique_ptr<ProgressLog> log_;
+  Rollout rollout_;
+
+  // the run's progress, all in the checkpoint
+  int64_t iteration_ = 0;
+  int64_t total_steps_ = 0;
+  double cumulative_violation_ = 0.0;
+  int64_t violating_iterations_ = 0;
+  double cumulative_cost_ = 0.0;
+  double elapsed_before_ = 0.0;  // wall seconds of earlier sessions of this run
+  std::deque<EpisodeRecord> window_;
+  nlohmann::ordered_json last_row_;
+  std::chrono::steady_clock::time_point session_start_;
+};
+
+}  // namespace srl::host
+
+#endif  // SRL_HOST_TRAINER_H_

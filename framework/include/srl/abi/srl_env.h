@@ -1,0 +1,68 @@
+/* srl_env.h: the environment ABI. One instance is one stream of episodes; the host
+ * vectorizes by creating several instances and stepping them on worker threads. */
+#ifndef SRL_ABI_SRL_ENV_H_
+#define SRL_ABI_SRL_ENV_H_
+
+#include "srl/abi/srl_plugin.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct srl_env srl_env; /* opaque instance owned by the plugin */
+
+typedef enum srl_space_kind {
+  SRL_SPACE_BOX = 1,     /* real vector with per-dimension bounds */
+  SRL_SPACE_DISCRETE = 2 /* one integer in [0, n), passed as a double */
+} srl_space_kind;
+
+/* What an instance observes and accepts. Arrays are owned by the instance and valid
+ * until it is destroyed. */
+typedef struct srl_env_spec {
+  uint32_t struct_size;
+  int32_t obs_dim;
+  srl_space_kind action_kind;
+  int32_t action_dim;         /* Box: vector length; Discrete: 1 */
+  int32_t num_actions;        /* Discrete: n; Box: 0 */
+  const double* action_low;   /* Box: action_dim values; Discrete: NULL */
+  const double* action_high;  /* Box: action_dim values; Discrete: NULL */
+  int32_t time_limit;         /* steps after which an episode is truncated */
+  double default_cost_limit;  /* the limit this environment is usually run with */
+  double default_cost_gamma;  /* discount of the cost return that limit refers to */
+  int32_t num_metrics;        /* named per-step metrics reported by step() */
+  const char* const* metric_names;
+} srl_env_spec;
+
+/* One transition. `obs` and `metrics` point to caller-owned arrays of obs_dim and
+ * num_metrics doubles that step() fills. On terminated or truncated, `obs` holds the
+ * final observation of the episode; the host calls reset() to start the next. */
+typedef struct srl_step_result {
+  double* obs;
+  double* metrics;
+  double reward;
+  double cost;
+  int32_t terminated; /* the MDP ended (no bootstrap) */
+  int32_t truncated;  /* the time limit cut the episode (bootstrap from obs) */
+} srl_step_result;
+
+typedef struct srl_env_api {
+  uint32_t struct_size;
+  /* Creates an instance of component `name` with a complete JSON configuration. */
+  srl_status (*create)(const char* name, const char* config_json, srl_env** out, srl_error* err);
+  /* Destroys an instance; NULL is ignored. */
+  void (*destroy)(srl_env* env);
+  /* Fills `out` with the instance's spec. */
+  srl_status (*spec)(const srl_env* env, srl_env_spec* out, srl_error* err);
+  /* Starts an episode whose randomness comes from `seed`; writes obs_dim doubles. */
+  srl_status (*reset)(srl_env* env, uint64_t seed, double* obs, srl_error* err);
+  /* Applies `action` (action_len doubles) and fills `out`. A wrong action length, a
+   * non-finite action or a non-finite result is an error, not a silent fix. */
+  srl_status (*step)(srl_env* env, const double* action, int32_t action_len, srl_step_result* out,
+                     srl_error* err);
+} srl_env_api;
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SRL_ABI_SRL_ENV_H_ */
