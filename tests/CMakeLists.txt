@@ -1,1 +1,19 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+# srl_add_test(<name> SOURCES <files...> [LIBRARIES <libs...>])
+function(srl_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main ${ARG_LIBRARIES})
+  target_compile_definitions(${name} PRIVATE
+    SRL_TEST_PLUGIN_DIR="${SRL_PLUGIN_OUTPUT_DIR}"
+    SRL_TEST_BAD_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/bad_plugins"
+    SRL_CLI_PATH="$<TARGET_FILE:safe-rl-bench>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(envs)
+add_subdirectory(plugins)
+add_subdirectory(host)

@@ -143,8 +143,14 @@ int Train(const TrainArgs& a, const host::PluginRegistry& registry) {
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   ProgressDisplay display(stdout, ::isatty(STDOUT_FILENO) != 0);
-  const auto outcome = trainer->Run(a.stop_after, [&](const host::IterationReport& r) { display.Show(r); },
-                                    &g_interrupted);
+  host::Trainer::Outcome outcome;
+  try {
+    outcome = trainer->Run(a.stop_after, [&](const host::IterationReport& r) { display.Show(r); }, &g_interrupted);
+  } catch (const Error& e) {
+    // the run stays resumable from its last checkpoint; record why it stopped
+    host::WriteFileAtomically(paths.error(), json{{"error", e.what()}}.dump(2) + "\n");
+    throw;
+  }
   if (outcome == host::Trainer::Outcome::kStopped) {
     std::fprintf(stderr, "stopped; continue with: safe-rl-bench train --resume %s\n", paths.root.string().c_str());
     return g_interrupted.load() ? 130 : 0;

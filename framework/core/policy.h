@@ -7,6 +7,7 @@
 #include <span>
 #include <vector>
 
+#include "aligned_vector.h"
 #include "mlp.h"
 #include "rng.h"
 
@@ -35,8 +36,8 @@ class Policy {
   // Values per action: the dimension (Gaussian) or 1 (Categorical).
   int action_dim() const { return kind_ == ActionKind::kGaussian ? net_.output_dim() : 1; }
   int64_t num_params() const { return static_cast<int64_t>(theta_.size()); }
-  std::vector<T>& params() { return theta_; }
-  const std::vector<T>& params() const { return theta_; }
+  AlignedVector<T>& params() { return theta_; }
+  const AlignedVector<T>& params() const { return theta_; }
 
   // Initial theta: network per Mlp::Initialize with output scale 0.1, log-std as given.
   void Initialize(Rng& rng);
@@ -68,7 +69,7 @@ class Policy {
   ActionKind kind_;
   Mlp<T> net_;
   T init_log_std_;
-  std::vector<T> theta_;  // network parameters, then log-std (Gaussian)
+  AlignedVector<T> theta_;  // network parameters, then log-std (Gaussian)
   typename Mlp<T>::Workspace ws_;
   Matrix dout_, tangent_;
 };

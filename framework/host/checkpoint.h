@@ -20,8 +20,8 @@ class ByteWriter {
     static_assert(std::is_trivially_copyable_v<T>);
     bytes_.append(reinterpret_cast<const char*>(&value), sizeof(T));
   }
-  template <typename T>
-  void PutVector(const std::vector<T>& values) {
+  template <typename T, typename Allocator>
+  void PutVector(const std::vector<T, Allocator>& values) {
     Put<uint64_t>(values.size());
     bytes_.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T));
   }
@@ -38,7 +38,7 @@ class ByteWriter {
 // Reads what ByteWriter wrote; throws Error on truncated or malformed input.
 class ByteReader {
  public:
-  explicit ByteReader(std::string_view bytes) : bytes_(bytes) {}
+  explicit ByteReader(std::string bytes) : bytes_(std::move(bytes)) {}
   template <typename T>
   T Get() {
     T value;
@@ -61,7 +61,7 @@ class ByteReader {
 
  private:
   const char* Take(size_t n);
-  std::string_view bytes_;
+  std::string bytes_;
   size_t pos_ = 0;
 };
 

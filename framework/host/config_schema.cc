@@ -15,14 +15,15 @@ std::string TypeName(const nlohmann::json& v) {
   return v.type_name();
 }
 
-void CheckRange(const nlohmann::json& spec, double x, const std::string& where) {
+void CheckRange(const nlohmann::json& spec, const nlohmann::json& value, const std::string& where) {
+  const double x = value.get<double>();
   if (!std::isfinite(x)) throw Error(where + " must be finite");
   if (spec.contains("min") && x < spec["min"].get<double>()) {
-    throw Error(where + " = " + nlohmann::json(x).dump() + " is below its minimum " +
+    throw Error(where + " = " + value.dump() + " is below its minimum " +
                 spec["min"].dump());
   }
   if (spec.contains("max") && x > spec["max"].get<double>()) {
-    throw Error(where + " = " + nlohmann::json(x).dump() + " is above its maximum " +
+    throw Error(where + " = " + value.dump() + " is above its maximum " +
                 spec["max"].dump());
   }
 }
@@ -33,14 +34,16 @@ nlohmann::json CheckValue(const nlohmann::json& spec, const nlohmann::json& valu
   if (value.is_null() && spec.value("nullable", false)) return value;
   const std::string type = spec.at("type").get<std::string>();
   const auto wrong = [&] {
-    return Error(where + " must be " + (type == "integer_array" ? "an array of integers" : "a " + type) +
-                 ", got " + TypeName(value) + " " + value.dump());
+    const std::string expected = type == "integer_array" ? "an array of integers"
+                                 : type == "integer"     ? "an integer"
+                                                         : "a " + type;
+    return Error(where + " must be " + expected + ", got " + TypeName(value) + " " + value.dump());
   };
   nlohmann::json out = value;
   if (type == "number") {
     if (!value.is_number()) throw wrong();
     out = value.get<double>();
-    CheckRange(spec, out.get<double>(), where);
+    CheckRange(spec, value, where);
   } else if (type == "integer") {
     const bool integral = value.is_number_integer() ||
                           (value.is_number_float() && std::isfinite(value.get<double>()) &&
@@ -48,7 +51,7 @@ nlohmann::json CheckValue(const nlohmann::json& spec, const nlohmann::json& valu
     if (!integral) throw wrong();
     out = value.is_number_unsigned() ? nlohmann::json(value.get<uint64_t>())
                                      : nlohmann::json(static_cast<int64_t>(value.get<double>()));
-    CheckRange(spec, value.get<double>(), where);
+    CheckRange(spec, value, where);
   } else if (type == "boolean") {
     if (!value.is_boolean()) throw wrong();
   } else if (type == "string") {
@@ -57,7 +60,7 @@ nlohmann::json CheckValue(const nlohmann::json& spec, const nlohmann::json& valu
     if (!value.is_array() || value.empty()) throw wrong();
     for (size_t i = 0; i < value.size(); ++i) {
       if (!value[i].is_number_integer()) throw wrong();
-      CheckRange(spec, value[i].get<double>(), where + "[" + std::to_string(i) + "]");
+      CheckRange(spec, value[i], where + "[" + std::to_string(i) + "]");
     }
   } else {
     throw Error(where + " has unknown schema type '" + type + "'");

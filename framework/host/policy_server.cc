@@ -90,7 +90,9 @@ srl_status PolicyServer::Backward(void* ctx, const int64_t* indices, int64_t cou
     s.Gather(indices, count);
     if (dlogp) CheckFinite(dlogp, count, "dlogp");
     if (dkl) CheckFinite(dkl, count, "dkl");
-    s.policy_.Backward(s.obs_, s.actions_, s.old_outputs_, s.batch_.old_log_std, dlogp, dkl, grad);
+    s.out_.resize(s.policy_.num_params());
+    s.policy_.Backward(s.obs_, s.actions_, s.old_outputs_, s.batch_.old_log_std, dlogp, dkl, s.out_.data());
+    std::copy(s.out_.begin(), s.out_.end(), grad);
   });
 }
 
@@ -102,8 +104,10 @@ srl_status PolicyServer::FisherVectorProduct(void* ctx, const int64_t* indices, 
     s.Gather(indices, count);
     const int64_t n = s.policy_.num_params();
     CheckFinite(v, n, "v");
-    s.policy_.FisherVectorProduct(s.obs_, v, out);
-    for (int64_t i = 0; i < n; ++i) out[i] += damping * v[i];
+    s.in_.assign(v, v + n);
+    s.out_.resize(n);
+    s.policy_.FisherVectorProduct(s.obs_, s.in_.data(), s.out_.data());
+    for (int64_t i = 0; i < n; ++i) out[i] = s.out_[i] + damping * v[i];
   });
 }
 

@@ -54,6 +54,7 @@ class PolicyServer {
   PolicyBatch batch_;
   double learning_rate_ = 0.0;
   Eigen::MatrixXd obs_, actions_, old_outputs_;
+  AlignedVector<double> in_, out_;  // aligned copies of the caller's vectors
 };
 
 }  // namespace srl::host

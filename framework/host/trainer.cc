@@ -74,10 +74,11 @@ void GetAdam(ByteReader& r, Adam<T>& adam) {
   adam.set_steps(r.Get<int64_t>());
 }
 
-void GetInto(ByteReader& r, std::vector<double>& target) {
-  auto values = r.GetVector<double>();
+template <typename Vector>
+void GetInto(ByteReader& r, Vector& target) {
+  const auto values = r.GetVector<double>();
   if (values.size() != target.size()) throw Error("checkpoint does not match this run's network sizes");
-  target = std::move(values);
+  target.assign(values.begin(), values.end());
 }
 
 }  // namespace
@@ -137,6 +138,8 @@ void Trainer::Start() {
 void Trainer::Resume() {
   CheckResumable(paths_);
   LoadCheckpoint(UnsealCheckpoint(ReadFile(paths_.checkpoint()), paths_.checkpoint().string()));
+  std::error_code ec;
+  std::filesystem::remove(paths_.error(), ec);
   session_start_ = std::chrono::steady_clock::now();
 }
 
@@ -145,7 +148,7 @@ double Trainer::Elapsed() const {
          std::chrono::duration<double>(std::chrono::steady_clock::now() - session_start_).count();
 }
 
-void Trainer::Advantages(const std::vector<double>& params, const std::vector<double>& signal,
+void Trainer::Advantages(const AlignedVector<double>& params, const std::vector<double>& signal,
                          double gamma, std::vector<double>& advantages, std::vector<double>& targets) {
   const int64_t n = config_.steps_per_iteration;
   const Eigen::MatrixXd values = critic_.Forward(params.data(), rollout_.obs, critic_ws_);
@@ -165,12 +168,12 @@ void Trainer::Advantages(const std::vector<double>& params, const std::vector<do
   }
 }
 
-double Trainer::FitCritic(std::vector<double>& params, Adam<double>& optimizer,
+double Trainer::FitCritic(AlignedVector<double>& params, Adam<double>& optimizer,
                           const std::vector<double>& targets, double lr) {
   const int64_t n = config_.steps_per_iteration;
   const int64_t mb = config_.critic_minibatch_size;
   std::vector<int64_t> order(n);
-  std::vector<double> grad(params.size());
+  AlignedVector<double> grad(params.size());
   Eigen::MatrixXd x, dout;
   for (int epoch = 0; epoch < config_.critic_epochs; ++epoch) {
     std::iota(order.begin(), order.end(), int64_t{0});

@@ -64,10 +64,10 @@ class Trainer {
  private:
   void Iterate();
   // Fits one critic to `targets` on the batch; returns its final mean squared error.
-  double FitCritic(std::vector<double>& params, Adam<double>& optimizer,
+  double FitCritic(AlignedVector<double>& params, Adam<double>& optimizer,
                    const std::vector<double>& targets, double lr);
   // Reward or cost advantages and targets over the batch's per-instance segments.
-  void Advantages(const std::vector<double>& params, const std::vector<double>& signal, double gamma,
+  void Advantages(const AlignedVector<double>& params, const std::vector<double>& signal, double gamma,
                   std::vector<double>& advantages, std::vector<double>& targets);
   std::string SaveCheckpoint() const;
   void LoadCheckpoint(const std::string& payload);
@@ -82,7 +82,7 @@ class Trainer {
   Policy<double> policy_;
   Adam<double> policy_optimizer_;
   Mlp<double> critic_;
-  std::vector<double> value_params_, cost_value_params_;
+  AlignedVector<double> value_params_, cost_value_params_;
   Adam<double> value_optimizer_, cost_value_optimizer_;
   Mlp<double>::Workspace critic_ws_;
   RunningNormalizer normalizer_;

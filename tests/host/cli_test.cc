@@ -1,0 +1,172 @@
+// The command line's answers to bad input: a message naming the problem, a non-zero exit,
+// and no run directory left behind.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "cli_runner.h"
+
+namespace srl::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kBadDir = std::string("--plugin-dir '") + SRL_TEST_BAD_PLUGIN_DIR + "' ";
+const std::string kSmall = " --iterations 2 --set steps_per_iteration=256 --set critic_epochs=1 --set algo.epochs=1 ";
+
+// Runs a command expected to fail before training: exit 1, message on stderr, no output dir.
+void ExpectRefused(const std::string& args, const std::vector<std::string>& message_parts) {
+  TempDir dir;
+  const std::string out = dir / "run";
+  const CliResult r = RunCli(args + " --out '" + out + "'");
+  EXPECT_EQ(r.code, 1) << r.err;
+  for (const std::string& part : message_parts) EXPECT_NE(r.err.find(part), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out)) << "a refused run left " << out;
+}
+
+TEST(Cli, UnknownAlgorithmSuggestsClosest) {
+  ExpectRefused("--algo ppoo --env cartsafe", {"unknown algorithm 'ppoo'", "did you mean 'ppo'"});
+}
+
+TEST(Cli, UnknownEnvironmentSuggestsClosest) {
+  ExpectRefused("--algo ppo --env cartsaf", {"unknown environment 'cartsaf'", "did you mean 'cartsafe'"});
+}
+
+TEST(Cli, MalformedConfigJson) {
+  TempDir dir;
+  std::ofstream(dir / "bad.json") << "{\"iterations\": 3,";
+  ExpectRefused("--algo ppo --env cartsafe --config '" + (dir / "bad.json") + "'", {"malformed JSON", "bad.json"});
+}
+
+TEST(Cli, MissingConfigFile) {
+  ExpectRefused("--algo ppo --env cartsafe --config /nonexistent/c.json", {"cannot read '/nonexistent/c.json'"});
+}
+
+TEST(Cli, UnknownConfigKeys) {
+  ExpectRefused("--algo ppo --env cartsafe --set algo.clipp=0.1", {"algorithm 'ppo' has no configuration key 'clipp'", "did you mean 'clip'"});
+  ExpectRefused("--algo ppo --env cartsafe --set env.size=3", {"environment 'cartsafe' has no configuration key 'size'"});
+  ExpectRefused("--algo ppo --env cartsafe --set gama=0.9", {"host has no configuration key 'gama'", "did you mean 'gamma'"});
+  ExpectRefused("--algo ppo --env cartsafe --set policy.lr=1", {"must start with 'algo.' or 'env.'"});
+}
+
+TEST(Cli, WrongTypesAndRanges) {
+  ExpectRefused("--algo ppo --env cartsafe --set algo.epochs=abc", {"'epochs' must be an integer, got string"});
+  ExpectRefused("--algo ppo --env cartsafe --set algo.epochs=2.5", {"'epochs' must be an integer"});
+  ExpectRefused("--algo ppo --env cartsafe --set gamma=1.5", {"'gamma' = 1.5 is above its maximum 1"});
+  ExpectRefused("--algo ppo --env gridnav --set env.obstacle_prob=-0.1", {"'obstacle_prob' = -0.1 is below its minimum 0"});
+  ExpectRefused("--algo ppo --env cartsafe --set truncation=maybe", {"'truncation' = \"maybe\" is not one of"});
+  ExpectRefused("--algo ppo --env cartsafe --set normalize_obs=1", {"'normalize_obs' must be a boolean"});
+  ExpectRefused("--algo ppo --env cartsafe --set num_envs=3", {"must be a multiple of num_envs"});
+  ExpectRefused("--algo ppo --env cartsafe --set seed", {"--set 'seed' is not key=value"});
+}
+
+TEST(Cli, OutputDirectoryThatExistsIsRefused) {
+  TempDir dir;
+  fs::create_directories(dir / "run");
+  const CliResult r = RunCli("--algo ppo --env cartsafe --out '" + (dir / "run") + "'");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("already exists; pass --resume"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::is_empty(dir / "run"));
+}
+
+TEST(Cli, UnwritableOutputDirectoryIsRefused) {
+  TempDir dir;
+  std::ofstream(dir / "file") << "not a directory";
+  const CliResult r = RunCli("--algo ppo --env cartsafe --out '" + (dir / "file") + "/run'");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("cannot create output directory '" + (dir / "file") + "/run'"), std::string::npos) << r.err;
+}
+
+TEST(Cli, NonFiniteObservationStopsTheRun) {
+  TempDir dir;
+  const CliResult r = RunCli(kBadDir + "--algo ppo --env bad_env --set env.after=5" + kSmall + "--out '" + (dir / "run") + "'");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("environment 'bad_env' returned a non-finite observation"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "run/summary.json"));
+  EXPECT_TRUE(fs::exists(dir / "run/error.json"));
+}
+
+TEST(Cli, InfiniteRewardStopsTheRun) {
+  TempDir dir;
+  const CliResult r = RunCli(kBadDir + "--algo ppo --env bad_env --set env.what=inf_reward" + kSmall + "--out '" +
+                             (dir / "run") + "'");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("returned a non-finite reward"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "run/summary.json"));
+}
+
+TEST(Cli, ResumeNeedsACompleteCheckpoint) {
+  TempDir dir;
+  fs::create_directories(dir / "run");
+  std::ofstream(dir / "run/config.json") << "{}";
+  CliResult r = RunCli("train --resume '" + (dir / "run") + "'");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("has no complete checkpoint"), std::string::npos) << r.err;
+
+  r = RunCli("train --resume '" + (dir / "missing") + "'");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("no such run directory"), std::string::npos) << r.err;
+}
+
+TEST(Cli, ResumeRefusesACorruptCheckpoint) {
+  TempDir dir;
+  const std::string run = dir / "run";
+  ASSERT_EQ(RunCli("--algo ppo --env cartsafe" + kSmall + "--out '" + run + "' --stop-after 1").code, 0);
+  const fs::path state = fs::path(run) / "checkpoint/state.bin";
+  std::string bytes = ReadText(state);
+  bytes[bytes.size() / 2] ^= 0x5a;
+  std::ofstream(state, std::ios::binary) << bytes;
+  const CliResult r = RunCli("train --resume '" + run + "'");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("is corrupt"), std::string::npos) << r.err;
+}
+
+TEST(Cli, ResumeTakesNoNewConfiguration) {
+  TempDir dir;
+  const std::string run = dir / "run";
+  ASSERT_EQ(RunCli("--algo ppo --env cartsafe" + kSmall + "--out '" + run + "' --stop-after 1").code, 0);
+  const CliResult r = RunCli("train --resume '" + run + "' --set gamma=0.5");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("--resume continues a run exactly"), std::string::npos) << r.err;
+}
+
+TEST(Cli, ListReportsRefusedPlugins) {
+  const CliResult r = RunCli(kBadDir + "list");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("cartsafe"), std::string::npos);
+  EXPECT_NE(r.out.find("bad_env"), std::string::npos);
+  EXPECT_NE(r.err.find("test_wrong_major.so' was built for ABI 2.0; this host supports ABI 1.0"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("test_newer_minor.so' was built for ABI 1.1, newer than this host's ABI 1.0"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("test_no_entry.so' is not a safe-rl-bench plugin: it exports no srl_get_plugin_info()"), std::string::npos) << r.err;
+}
+
+TEST(Cli, DescribeShowsSchemaAndDefaults) {
+  CliResult r = RunCli("describe gridnav");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("grid_size"), std::string::npos);
+  EXPECT_NE(r.out.find("25"), std::string::npos);
+  r = RunCli("describe ppo --json");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("\"clip\""), std::string::npos);
+  r = RunCli("describe host");
+  EXPECT_NE(r.out.find("steps_per_iteration"), std::string::npos);
+  r = RunCli("describe nothing");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("unknown algorithm or environment 'nothing'"), std::string::npos) << r.err;
+}
+
+TEST(Cli, UsageErrorsExitWithTwo) {
+  EXPECT_EQ(RunCli("").code, 2);
+  EXPECT_EQ(RunCli("train --bogus").code, 2);
+  EXPECT_EQ(RunCli("--help").code, 0);
+}
+
+TEST(Cli, PluginPathFromEnvironmentVariable) {
+  EXPECT_EQ(RunCli("list").out.find("bad_env"), std::string::npos);
+  const CliResult r = RunCli("list", "SRL_PLUGIN_PATH='" + std::string(SRL_TEST_BAD_PLUGIN_DIR) + "'");
+  EXPECT_NE(r.out.find("bad_env"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace srl::testing

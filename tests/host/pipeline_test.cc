@@ -1,0 +1,132 @@
+// End-to-end properties of the training pipeline, through the real binary and plugins:
+// a complete run directory, determinism, exact resume, and learning.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.h"
+
+namespace srl::testing {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const std::string kShort =
+    " --iterations 4 --set steps_per_iteration=512 --set critic_epochs=2 --set algo.epochs=2 ";
+
+json ReadJson(const fs::path& p) { return json::parse(ReadText(p)); }
+
+// summary.json without its wall-clock fields.
+json SummaryWithoutTime(const fs::path& run) {
+  json s = ReadJson(run / "summary.json");
+  s.erase("wall_time_s");
+  s.erase("env_steps_per_s");
+  return s;
+}
+
+TEST(Pipeline, WritesACompleteRunDirectory) {
+  TempDir dir;
+  const fs::path run = dir / "run";
+  const CliResult r = RunCli("--algo ppo --env cartsafe" + kShort + "--out '" + run.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"config.json", "progress.jsonl", "progress.csv", "summary.json", "checkpoint/state.bin"}) {
+    EXPECT_TRUE(fs::exists(run / f)) << f;
+  }
+  for (const auto& e : fs::recursive_directory_iterator(run)) {
+    EXPECT_NE(e.path().extension(), ".tmp") << "left a temporary file " << e.path();
+  }
+  const json config = ReadJson(run / "config.json");
+  EXPECT_EQ(config["algo"]["name"], "ppo");
+  EXPECT_EQ(config["algo"]["plugin_version"], "1.0.0");
+  EXPECT_EQ(config["env"]["config"]["time_limit"], 300);
+  EXPECT_EQ(config["host"]["steps_per_iteration"], 512);
+  EXPECT_EQ(config["resolved"]["cost_limit"], 10.0);
+  EXPECT_TRUE(config.contains("host_commit"));
+
+  const std::vector<std::string> csv = CsvWithoutTime(run);
+  ASSERT_EQ(csv.size(), 5u);  // header + 4 iterations
+  for (const char* column : {"Metrics/EpRet", "Metrics/EpCost", "Metrics/EpLen", "Train/CostReturn", "Train/KL",
+                             "Algo/epochs", "Safety/CumulativeViolation"}) {
+    EXPECT_NE(csv[0].find(column), std::string::npos) << column;
+  }
+  EXPECT_NE(ReadText(run / "progress.csv").find("Time/FPS"), std::string::npos);
+  EXPECT_EQ(ProgressWithoutTime(run).size(), 4u);
+
+  const json summary = ReadJson(run / "summary.json");
+  EXPECT_EQ(summary["iterations"], 4);
+  EXPECT_EQ(summary["total_env_steps"], 2048);
+  EXPECT_GT(summary["final"]["Metrics/EpRet"].get<double>(), 0.0);
+}
+
+TEST(Pipeline, SameSeedGivesIdenticalProgress) {
+  TempDir dir;
+  for (const char* name : {"a", "b"}) {
+    ASSERT_EQ(RunCli("--algo ppo --env gridnav --seed 7" + kShort + "--out '" + (dir / name) + "'").code, 0);
+  }
+  ASSERT_EQ(RunCli("--algo ppo --env gridnav --seed 8" + kShort + "--out '" + (dir / "c") + "'").code, 0);
+  EXPECT_EQ(ProgressWithoutTime(dir / "a"), ProgressWithoutTime(dir / "b"));
+  EXPECT_EQ(CsvWithoutTime(dir / "a"), CsvWithoutTime(dir / "b"));
+  EXPECT_EQ(SummaryWithoutTime(dir / "a"), SummaryWithoutTime(dir / "b"));
+  EXPECT_NE(ProgressWithoutTime(dir / "a"), ProgressWithoutTime(dir / "c"));
+}
+
+TEST(Pipeline, ThreadCountDoesNotChangeResults) {
+  TempDir dir;
+  const std::string common = "--algo ppo --env cartsafe --set num_envs=4" + kShort;
+  ASSERT_EQ(RunCli(common + "--set threads=1 --out '" + (dir / "one") + "'").code, 0);
+  ASSERT_EQ(RunCli(common + "--set threads=2 --out '" + (dir / "two") + "'").code, 0);
+  EXPECT_EQ(ProgressWithoutTime(dir / "one"), ProgressWithoutTime(dir / "two"));
+}
+
+TEST(Pipeline, ResumeReproducesAnUninterruptedRun) {
+  TempDir dir;
+  const std::string args = "--algo ppo --env cartsafe --seed 3 --iterations 6 --set steps_per_iteration=512 "
+                           "--set critic_epochs=2 --set algo.epochs=2 ";
+  const std::string whole = dir / "whole", parts = dir / "parts";
+  ASSERT_EQ(RunCli(args + "--out '" + whole + "'").code, 0);
+
+  CliResult r = RunCli(args + "--out '" + parts + "' --stop-after 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("--resume"), std::string::npos);
+  EXPECT_FALSE(fs::exists(fs::path(parts) / "summary.json"));
+  EXPECT_EQ(ProgressWithoutTime(parts).size(), 2u);
+
+  // a crash after logging an iteration but before its checkpoint leaves extra lines
+  std::ofstream(fs::path(parts) / "progress.jsonl", std::ios::app) << "{\"Iteration\": 3, \"partial\n";
+  std::ofstream(fs::path(parts) / "progress.csv", std::ios::app) << "3,4096,1.5\n";
+
+  r = RunCli("train --resume '" + parts + "' --stop-after 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(ProgressWithoutTime(parts).size(), 4u);
+  r = RunCli("--resume '" + parts + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+
+  EXPECT_EQ(ProgressWithoutTime(whole), ProgressWithoutTime(parts));
+  EXPECT_EQ(CsvWithoutTime(whole), CsvWithoutTime(parts));
+  EXPECT_EQ(SummaryWithoutTime(whole), SummaryWithoutTime(parts));
+}
+
+// Final window return of a run (mean over the last 100 finished episodes).
+double FinalReturn(const fs::path& run) {
+  return ReadJson(run / "summary.json")["final"]["Metrics/EpRet"].get<double>();
+}
+
+TEST(Pipeline, PpoLearnsCartSafe) {
+  TempDir dir;
+  // the initial policy (learning rate 0) is the near-uniform random baseline
+  ASSERT_EQ(RunCli("--algo ppo --env cartsafe --seed 1 --iterations 5 --set policy_lr=0 --set critic_epochs=0 --out '" +
+                   (dir / "random") + "'").code, 0);
+  const CliResult r = RunCli("--algo ppo --env cartsafe --seed 1 --iterations 25 --out '" + (dir / "ppo") + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const double random = FinalReturn(dir / "random"), learned = FinalReturn(dir / "ppo");
+  std::printf("CartSafe window return: random policy %.1f, PPO after 25 iterations %.1f\n", random, learned);
+  EXPECT_LT(random, 60.0);
+  EXPECT_GT(learned, 150.0);
+  EXPECT_GT(learned, 3.0 * random);
+}
+
+}  // namespace
+}  // namespace srl::testing

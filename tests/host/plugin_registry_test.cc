@@ -1,0 +1,101 @@
+#include "framework/host/plugin_registry.h"
+
+#include <gtest/gtest.h>
+
+#include "framework/host/error.h"
+
+namespace srl::host {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kPlugins = SRL_TEST_PLUGIN_DIR;
+const fs::path kBad = SRL_TEST_BAD_PLUGIN_DIR;
+
+std::string LoadError(const fs::path& file) {
+  PluginRegistry registry;
+  try {
+    registry.Load(file);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(PluginRegistry, LoadsTheBuiltPlugins) {
+  PluginRegistry registry;
+  registry.LoadDirectories({kPlugins});
+  EXPECT_TRUE(registry.problems().empty());
+  const ComponentRef cartsafe = registry.Find(SRL_KIND_ENVIRONMENT, "cartsafe");
+  EXPECT_STREQ(cartsafe.plugin->info->name, "classic");
+  EXPECT_NE(cartsafe.env_api()->step, nullptr);
+  EXPECT_STREQ(registry.Find(SRL_KIND_ENVIRONMENT, "gridnav").plugin->info->name, "classic");
+  const ComponentRef ppo = registry.Find(SRL_KIND_ALGORITHM, "ppo");
+  EXPECT_EQ(ppo.plugin->info->abi_major, SRL_ABI_VERSION_MAJOR);
+  EXPECT_NE(ppo.algo_api()->update, nullptr);
+  // the same folder twice loads each library once
+  PluginRegistry twice;
+  twice.LoadDirectories({kPlugins, kPlugins});
+  EXPECT_EQ(twice.plugins().size(), registry.plugins().size());
+}
+
+TEST(PluginRegistry, UnknownNamesSuggestTheClosest) {
+  PluginRegistry registry;
+  registry.LoadDirectories({kPlugins});
+  try {
+    registry.Find(SRL_KIND_ALGORITHM, "pppo");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "unknown algorithm 'pppo' (did you mean 'ppo'?)");
+  }
+  // kinds are separate namespaces
+  EXPECT_THROW(registry.Find(SRL_KIND_ALGORITHM, "cartsafe"), Error);
+}
+
+TEST(PluginRegistry, RefusesWrongAbiMajor) {
+  const std::string file = (kBad / "test_wrong_major.so").string();
+  EXPECT_EQ(LoadError(file), "plugin '" + file + "' was built for ABI 2.0; this host supports ABI 1.0 (the major version must match)");
+}
+
+TEST(PluginRegistry, RefusesNewerAbiMinor) {
+  const std::string file = (kBad / "test_newer_minor.so").string();
+  EXPECT_EQ(LoadError(file), "plugin '" + file + "' was built for ABI 1.1, newer than this host's ABI 1.0; update safe-rl-bench");
+}
+
+TEST(PluginRegistry, RefusesLibraryWithoutEntrySymbol) {
+  const std::string file = (kBad / "test_no_entry.so").string();
+  EXPECT_EQ(LoadError(file), "'" + file + "' is not a safe-rl-bench plugin: it exports no srl_get_plugin_info()");
+}
+
+TEST(PluginRegistry, RefusesFilesThatAreNotLibraries) {
+  EXPECT_NE(LoadError("/nonexistent/plugin.so").find("cannot load plugin '/nonexistent/plugin.so'"), std::string::npos);
+}
+
+TEST(PluginRegistry, RefusesIncompleteDescriptors) {
+  srl_plugin_info info{SRL_ABI_VERSION_MAJOR, 0, sizeof(srl_plugin_info), SRL_KIND_ALGORITHM, "x", "1", "d", 0, nullptr, nullptr};
+  EXPECT_THROW(CheckDescriptor(&info, "f"), Error);
+  EXPECT_THROW(CheckDescriptor(nullptr, "f"), Error);
+  const srl_component component{"x", "d", "{}"};
+  const srl_algo_api partial{sizeof(srl_algo_api), nullptr, nullptr, nullptr, nullptr, nullptr};
+  info.num_components = 1;
+  info.components = &component;
+  info.api = &partial;
+  try {
+    CheckDescriptor(&info, "f");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "plugin 'f' has an incomplete algorithm function table");
+  }
+  info.struct_size = 8;
+  EXPECT_THROW(CheckDescriptor(&info, "f"), Error);
+}
+
+TEST(PluginRegistry, DirectoryScanRecordsRefusalsAndKeepsGoodPlugins) {
+  PluginRegistry registry;
+  registry.LoadDirectories({kBad, kPlugins});
+  EXPECT_EQ(registry.problems().size(), 3u);  // wrong major, newer minor, no entry
+  EXPECT_NO_THROW(registry.Find(SRL_KIND_ENVIRONMENT, "bad_env"));
+  EXPECT_NO_THROW(registry.Find(SRL_KIND_ALGORITHM, "ppo"));
+}
+
+}  // namespace
+}  // namespace srl::host

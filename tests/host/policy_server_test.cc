@@ -1,0 +1,124 @@
+// The host's policy service as a plugin sees it: through the C table only.
+#include "framework/host/policy_server.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace srl::host {
+namespace {
+
+class PolicyServerTest : public ::testing::Test {
+ protected:
+  PolicyServerTest()
+      : policy_(ActionKind::kGaussian, 3, 2, {8}, -0.5), optimizer_(policy_.num_params()), rng_(5),
+        server_(policy_, optimizer_, rng_) {
+    Rng init(1);
+    policy_.Initialize(init);
+    obs_ = Eigen::MatrixXd::Random(3, 10);
+    std::vector<Rng> rngs;
+    for (int i = 0; i < 10; ++i) rngs.emplace_back(100 + i);
+    Eigen::VectorXd logp;
+    policy_.Sample(obs_, rngs, actions_, logp, outputs_);
+    server_.Bind(PolicyBatch{&obs_, &actions_, &outputs_, policy_.log_std()}, 0.01);
+    s_ = server_.service();
+  }
+
+  Policy<double> policy_;
+  Adam<double> optimizer_;
+  Rng rng_;
+  PolicyServer server_;
+  Eigen::MatrixXd obs_, actions_, outputs_;
+  srl_policy_service s_;
+  char message_[256] = {0};
+  srl_error err_{message_, sizeof(message_)};
+};
+
+TEST_F(PolicyServerTest, EvaluateMatchesThePolicyOnTheSelectedSamples) {
+  const int64_t idx[] = {7, 2};
+  double logp[2], kl[2], ent[2];
+  ASSERT_EQ(s_.evaluate(s_.ctx, idx, 2, logp, kl, ent, &err_), SRL_OK);
+  for (int j = 0; j < 2; ++j) {
+    double expected;
+    policy_.Evaluate(obs_.col(idx[j]), actions_.col(idx[j]), outputs_.col(idx[j]), policy_.log_std(), &expected,
+                     nullptr, nullptr);
+    EXPECT_DOUBLE_EQ(logp[j], expected);
+    EXPECT_NEAR(kl[j], 0.0, 1e-12);  // theta is still theta_k
+  }
+}
+
+TEST_F(PolicyServerTest, BackwardIsTheGradientOfTheWeightedSum) {
+  const int64_t idx[] = {0, 4, 9};
+  const double dlogp[] = {0.3, -1.0, 0.5};
+  std::vector<double> grad(policy_.num_params());
+  ASSERT_EQ(s_.backward(s_.ctx, idx, 3, dlogp, nullptr, grad.data(), &err_), SRL_OK);
+  const auto loss = [&] {
+    double logp[3];
+    s_.evaluate(s_.ctx, idx, 3, logp, nullptr, nullptr, &err_);
+    return dlogp[0] * logp[0] + dlogp[1] * logp[1] + dlogp[2] * logp[2];
+  };
+  auto& theta = policy_.params();
+  for (size_t i = 0; i < theta.size(); i += 7) {
+    const double saved = theta[i];
+    theta[i] = saved + 1e-6;
+    const double up = loss();
+    theta[i] = saved - 1e-6;
+    const double down = loss();
+    theta[i] = saved;
+    EXPECT_NEAR(grad[i], (up - down) / 2e-6, 1e-6) << "parameter " << i;
+  }
+}
+
+TEST_F(PolicyServerTest, FisherVectorProductAddsDamping) {
+  const int64_t idx[] = {1, 3, 5};
+  std::vector<double> v(policy_.num_params()), plain(v.size()), damped(v.size());
+  for (size_t i = 0; i < v.size(); ++i) v[i] = std::sin(1.0 + i);
+  ASSERT_EQ(s_.fisher_vector_product(s_.ctx, idx, 3, v.data(), 0.0, plain.data(), &err_), SRL_OK);
+  ASSERT_EQ(s_.fisher_vector_product(s_.ctx, idx, 3, v.data(), 0.1, damped.data(), &err_), SRL_OK);
+  for (size_t i = 0; i < v.size(); ++i) EXPECT_NEAR(damped[i] - plain[i], 0.1 * v[i], 1e-12);
+  // a Fisher matrix is positive semi-definite
+  EXPECT_GE(std::inner_product(v.begin(), v.end(), plain.begin(), 0.0), 0.0);
+}
+
+TEST_F(PolicyServerTest, RefusesBadInputWithAMessage) {
+  const int64_t bad[] = {10};
+  double logp;
+  EXPECT_EQ(s_.evaluate(s_.ctx, bad, 1, &logp, nullptr, nullptr, &err_), SRL_ERR_INVALID_ARGUMENT);
+  EXPECT_STREQ(message_, "sample index 10 outside the batch of 10");
+  EXPECT_EQ(s_.evaluate(s_.ctx, bad, 0, &logp, nullptr, nullptr, &err_), SRL_ERR_INVALID_ARGUMENT);
+  std::vector<double> theta(policy_.num_params(), 0.0);
+  theta[3] = std::nan("");
+  const std::vector<double> before = policy_.params();
+  EXPECT_EQ(s_.set_params(s_.ctx, theta.data(), &err_), SRL_ERR_NUMERIC);
+  EXPECT_STREQ(message_, "params[3] is not finite");
+  EXPECT_EQ(policy_.params(), before);
+  EXPECT_EQ(s_.optimizer_step(s_.ctx, theta.data(), &err_), SRL_ERR_NUMERIC);
+}
+
+TEST_F(PolicyServerTest, OptimizerStepUsesTheBoundLearningRate) {
+  std::vector<double> grad(policy_.num_params(), 0.0);
+  grad[0] = 2.0;
+  const std::vector<double> before = policy_.params();
+  ASSERT_EQ(s_.optimizer_step(s_.ctx, grad.data(), &err_), SRL_OK);
+  // Adam's first step moves each coordinate with a nonzero gradient by about lr
+  EXPECT_NEAR(policy_.params()[0], before[0] - 0.01, 1e-8);
+  EXPECT_EQ(policy_.params()[1], before[1]);
+}
+
+TEST_F(PolicyServerTest, PermutationIsSeededAndComplete) {
+  std::vector<int64_t> a(50), b(50);
+  ASSERT_EQ(s_.permutation(s_.ctx, a.data(), 50, &err_), SRL_OK);
+  std::vector<int64_t> sorted = a;
+  std::sort(sorted.begin(), sorted.end());
+  for (int64_t i = 0; i < 50; ++i) EXPECT_EQ(sorted[i], i);
+  rng_ = Rng(5);
+  ASSERT_EQ(s_.permutation(s_.ctx, b.data(), 50, &err_), SRL_OK);
+  EXPECT_EQ(a, b);
+  ASSERT_EQ(s_.permutation(s_.ctx, b.data(), 50, &err_), SRL_OK);
+  EXPECT_NE(a, b);
+}
+
+}  // namespace
+}  // namespace srl::host

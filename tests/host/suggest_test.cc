@@ -1,0 +1,23 @@
+#include "framework/host/suggest.h"
+
+#include <gtest/gtest.h>
+
+namespace srl::host {
+namespace {
+
+TEST(Suggest, EditDistance) {
+  EXPECT_EQ(EditDistance("", ""), 0);
+  EXPECT_EQ(EditDistance("abc", ""), 3);
+  EXPECT_EQ(EditDistance("kitten", "sitting"), 3);
+  EXPECT_EQ(EditDistance("focops", "focops"), 0);
+  EXPECT_EQ(EditDistance("cartsafe", "cartsaef"), 2);
+}
+
+TEST(Suggest, ClosestOrList) {
+  EXPECT_EQ(SuggestName("gridnv", {"cartsafe", "gridnav"}), " (did you mean 'gridnav'?)");
+  EXPECT_EQ(SuggestName("humanoid", {"cartsafe", "gridnav"}), " (known: cartsafe, gridnav)");
+  EXPECT_EQ(SuggestName("x", {}), "");
+}
+
+}  // namespace
+}  // namespace srl::host

@@ -1,0 +1,8 @@
+# Deliberately broken plugins for the host's refusal tests, and an environment that
+# returns non-finite values. They land outside the normal plugin folder.
+foreach(bad wrong_major newer_minor no_entry bad_env)
+  add_library(test_${bad} MODULE ${bad}.cc)
+  target_link_libraries(test_${bad} PRIVATE srl::sdk)
+  set_target_properties(test_${bad} PROPERTIES PREFIX ""
+    LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests/bad_plugins")
+endforeach()
