@@ -15,6 +15,7 @@
 #include "framework/host/error.h"
 #include "framework/host/host_config.h"
 #include "framework/host/plugin_registry.h"
+#include "framework/host/suggest.h"
 #include "framework/host/trainer.h"
 #include "progress_display.h"
 
@@ -25,8 +26,10 @@ using host::Error;
 using nlohmann::json;
 
 std::atomic<bool> g_interrupted{false};
+std::atomic<int> g_signal{0};
 
-void OnSignal(int) {
+void OnSignal(int signal) {
+  g_signal.store(signal);
   g_interrupted.store(true);
   // a second signal ends the process at once
   std::signal(SIGINT, SIG_DFL);
@@ -103,7 +106,7 @@ void CheckSameVersion(const host::ComponentRef& ref, const json& recorded, const
   }
 }
 
-int Train(const TrainArgs& a, const host::PluginRegistry& registry) {
+int Train(const TrainArgs& a, const std::vector<std::string>& plugin_dirs, const host::PluginRegistry& registry) {
   std::unique_ptr<host::Trainer> trainer;
   host::RunPaths paths;
   if (!a.resume.empty()) {
@@ -152,8 +155,11 @@ int Train(const TrainArgs& a, const host::PluginRegistry& registry) {
     throw;
   }
   if (outcome == host::Trainer::Outcome::kStopped) {
-    std::fprintf(stderr, "stopped; continue with: safe-rl-bench train --resume %s\n", paths.root.string().c_str());
-    return g_interrupted.load() ? 130 : 0;
+    std::string hint = "safe-rl-bench train --resume '" + paths.root.string() + "'";
+    for (const std::string& dir : plugin_dirs) hint += " --plugin-dir '" + dir + "'";
+    std::fprintf(stderr, "stopped; continue with: %s\n", hint.c_str());
+    // the shell convention: 128 + the signal's number
+    return g_interrupted.load() ? 128 + g_signal.load() : 0;
   }
   std::fprintf(stderr, "finished: %s\n", paths.summary().string().c_str());
   return 0;
@@ -196,16 +202,19 @@ int Describe(const std::string& name, bool as_json, const host::PluginRegistry& 
   } else {
     host::ComponentRef ref;
     std::string scope;
-    try {
-      ref = registry.Find(SRL_KIND_ALGORITHM, name);
-      scope = "algo";
-    } catch (const Error&) {
-      try {
-        ref = registry.Find(SRL_KIND_ENVIRONMENT, name);
-        scope = "env";
-      } catch (const Error& e) {
-        throw Error(std::string(e.what()).replace(0, std::string("unknown environment").size(), "unknown algorithm or environment"));
+    std::vector<std::string> names;
+    for (const host::LoadedPlugin& p : registry.plugins()) {
+      for (uint32_t i = 0; i < p.info->num_components; ++i) {
+        if (name != p.info->components[i].name) {
+          names.push_back(p.info->components[i].name);
+          continue;
+        }
+        ref = host::ComponentRef{&p, &p.info->components[i]};
+        scope = p.info->kind == SRL_KIND_ALGORITHM ? "algo" : "env";
       }
+    }
+    if (ref.component == nullptr) {
+      throw Error("unknown algorithm or environment '" + name + "'" + host::SuggestName(name, names));
     }
     schema = host::ParseSchema(ref.component->config_schema, name);
     title = std::string(scope == "algo" ? "algorithm" : "environment") + " '" + name + "' from " +
@@ -281,7 +290,7 @@ int RunCli(int argc, char** argv) {
     registry.LoadDirectories(host::PluginRegistry::SearchPath(dirs));
     if (*list) return List(registry);
     if (*describe) return Describe(describe_name, describe_json, registry);
-    if (*train) return Train(t, registry);
+    if (*train) return Train(t, plugin_dirs, registry);
   } catch (const Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

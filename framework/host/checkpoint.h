@@ -1,5 +1,7 @@
-// Binary checkpoint encoding: a tagged little-endian byte stream with a checksum, and the
-// atomic file write (temporary file, fsync, rename) that keeps the last one complete.
+// Binary checkpoint encoding: an untagged byte stream in the machine's byte order, sealed
+// with a magic header, its length and a checksum (a checkpoint is read back by the same
+// build on the same kind of machine), and the atomic file write (temporary file, fsync,
+// rename) that keeps the last one complete.
 #ifndef SRL_HOST_CHECKPOINT_H_
 #define SRL_HOST_CHECKPOINT_H_
 

@@ -83,6 +83,7 @@ nlohmann::json ParseSchema(const char* schema, std::string_view owner) {
       if (!spec.is_object() || !spec.contains("type") || !spec.contains("default")) {
         throw Error("key '" + key + "' needs \"type\" and \"default\"");
       }
+      CheckValue(spec, spec["default"], "the default of '" + key + "'");
     }
     return parsed;
   } catch (const nlohmann::json::exception& e) {

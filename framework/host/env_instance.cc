@@ -15,7 +15,7 @@ EnvInstance::EnvInstance(const ComponentRef& ref, const nlohmann::json& config)
   if (spec_status != SRL_OK) Fail("spec", spec_status);
   const bool box = spec_.action_kind == SRL_SPACE_BOX;
   if (spec_.obs_dim <= 0 || spec_.action_dim <= 0 || spec_.time_limit <= 0 ||
-      (!box && (spec_.action_kind != SRL_SPACE_DISCRETE || spec_.num_actions <= 0)) ||
+      (!box && (spec_.action_kind != SRL_SPACE_DISCRETE || spec_.num_actions <= 0 || spec_.action_dim != 1)) ||
       (box && (spec_.action_low == nullptr || spec_.action_high == nullptr)) ||
       (spec_.num_metrics > 0 && spec_.metric_names == nullptr)) {
     throw Error("environment '" + name_ + "' reports an invalid spec");

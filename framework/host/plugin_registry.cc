@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <boost/dll/shared_library.hpp>
+#include <cstddef>
 #include <cstdlib>
 #include <memory>
 
@@ -29,6 +30,12 @@ bool IsLibrary(const std::filesystem::path& p) {
   return ext == ".so" || ext == ".dylib" || ext == ".dll";
 }
 
+// Sizes of the ABI 1.0 layouts. A later minor appends fields, so an older plugin's
+// struct_size is smaller than the host's sizeof but never smaller than these.
+constexpr size_t kInfoSizeV1_0 = offsetof(srl_plugin_info, api) + sizeof(void*);
+constexpr size_t kEnvApiSizeV1_0 = offsetof(srl_env_api, step) + sizeof(void*);
+constexpr size_t kAlgoApiSizeV1_0 = offsetof(srl_algo_api, load_state) + sizeof(void*);
+
 const char* KindName(srl_plugin_kind kind) {
   return kind == SRL_KIND_ENVIRONMENT ? "environment" : "algorithm";
 }
@@ -48,9 +55,9 @@ void CheckDescriptor(const srl_plugin_info* info, const std::string& file) {
     throw Error("plugin '" + file + "' was built for ABI " + plugin_version +
                 ", newer than this host's ABI " + host_version + "; update safe-rl-bench");
   }
-  if (info->struct_size < sizeof(srl_plugin_info)) {
+  if (info->struct_size < kInfoSizeV1_0) {
     throw Error("plugin '" + file + "' has a descriptor of " + std::to_string(info->struct_size) +
-                " bytes; ABI " + host_version + " needs at least " + std::to_string(sizeof(srl_plugin_info)));
+                " bytes; ABI " + host_version + " needs at least " + std::to_string(kInfoSizeV1_0));
   }
   if (info->kind != SRL_KIND_ENVIRONMENT && info->kind != SRL_KIND_ALGORITHM) {
     throw Error("plugin '" + file + "' has unknown kind " + std::to_string(static_cast<int>(info->kind)));
@@ -67,13 +74,13 @@ void CheckDescriptor(const srl_plugin_info* info, const std::string& file) {
   // the function table must be complete for the kind
   if (info->kind == SRL_KIND_ENVIRONMENT) {
     const auto* api = static_cast<const srl_env_api*>(info->api);
-    if (api->struct_size < sizeof(srl_env_api) || !api->create || !api->destroy || !api->spec ||
+    if (api->struct_size < kEnvApiSizeV1_0 || !api->create || !api->destroy || !api->spec ||
         !api->reset || !api->step) {
       throw Error("plugin '" + file + "' has an incomplete environment function table");
     }
   } else {
     const auto* api = static_cast<const srl_algo_api*>(info->api);
-    if (api->struct_size < sizeof(srl_algo_api) || !api->create || !api->destroy || !api->update ||
+    if (api->struct_size < kAlgoApiSizeV1_0 || !api->create || !api->destroy || !api->update ||
         !api->save_state || !api->load_state) {
       throw Error("plugin '" + file + "' has an incomplete algorithm function table");
     }
@@ -93,9 +100,18 @@ const LoadedPlugin& PluginRegistry::Load(const std::filesystem::path& path) {
   const srl_plugin_info* info = entry();
   CheckDescriptor(info, file);
   for (const LoadedPlugin& p : plugins_) {
-    if (p.info->kind == info->kind && std::string(p.info->name) == info->name) {
+    if (p.info->kind != info->kind) continue;
+    if (std::string(p.info->name) == info->name) {
       throw Error("plugin '" + file + "' is named '" + info->name + "', like the already loaded '" +
                   p.path.string() + "'");
+    }
+    for (uint32_t i = 0; i < info->num_components; ++i) {
+      for (uint32_t j = 0; j < p.info->num_components; ++j) {
+        if (std::string(info->components[i].name) == p.info->components[j].name) {
+          throw Error("plugin '" + file + "' provides '" + info->components[i].name + "', already provided by '" +
+                      p.path.string() + "'");
+        }
+      }
     }
   }
   KeptLibraries().push_back(std::move(library));
@@ -136,7 +152,11 @@ ComponentRef PluginRegistry::Find(srl_plugin_kind kind, const std::string& name)
     }
   }
   std::string message = std::string("unknown ") + KindName(kind) + " '" + name + "'" + SuggestName(name, names);
-  if (names.empty()) message += "; no " + std::string(KindName(kind)) + " plugins were found (see `safe-rl-bench list`)";
+  if (names.empty()) message += "; no " + std::string(KindName(kind)) + " plugins were found";
+  if (!problems_.empty()) {
+    message += "; " + std::to_string(problems_.size()) + " plugin librar" + (problems_.size() == 1 ? "y was" : "ies were") +
+               " refused (see `safe-rl-bench list`)";
+  }
   throw Error(message);
 }
 

@@ -3,12 +3,20 @@
 #include <algorithm>
 #include <cmath>
 
+#include "error.h"
+
 namespace srl::host {
 
 Sampler::Sampler(const ComponentRef& env, const nlohmann::json& env_config, const HostConfig& config)
     : config_(config), pool_(std::min(config.threads, config.num_envs)) {
   for (int i = 0; i < config.num_envs; ++i) {
     envs_.push_back(std::make_unique<EnvInstance>(env, env_config));
+    const srl_env_spec& a = envs_.front()->spec();
+    const srl_env_spec& b = envs_.back()->spec();
+    if (a.obs_dim != b.obs_dim || a.action_kind != b.action_kind || a.action_dim != b.action_dim ||
+        a.num_actions != b.num_actions || a.time_limit != b.time_limit) {
+      throw Error(std::string("environment '") + env.component->name + "' instances report different specs");
+    }
     reset_rngs_.push_back(Rng::Stream(config.seed, "env_reset", i));
     action_rngs_.push_back(Rng::Stream(config.seed, "action", i));
   }
@@ -86,11 +94,13 @@ void Sampler::Collect(Policy<double>& policy, RunningNormalizer& normalizer, Rol
       ep.cost_sum += r.cost;
       ++ep.length;
       cost_discount[i] *= config_.cost_gamma;
-      const bool ended = r.terminated || r.truncated;
+      // the host enforces the spec's time limit whatever the plugin reports
+      const bool truncated = !r.terminated && (r.truncated || ep.length >= s.time_limit);
+      const bool ended = r.terminated || truncated;
       const bool last = t + 1 == steps;
-      if (r.terminated || (r.truncated && !config_.truncation_bootstrap)) {
+      if (r.terminated || (truncated && !config_.truncation_bootstrap)) {
         out.ends[k] = StepEnd::kTerminated;
-      } else if (r.truncated || last) {
+      } else if (truncated || last) {
         // a time limit or the batch's end: bootstrap from V(s_T)
         out.ends[k] = StepEnd::kTruncated;
         out.bootstrap_steps.push_back(k);

@@ -133,6 +133,8 @@ void Trainer::Start() {
   WriteFileAtomically(paths_.config(), ConfigDocument().dump(2) + "\n");
   log_ = std::make_unique<ProgressLog>(paths_.root, 0, 0, std::vector<std::string>{});
   session_start_ = std::chrono::steady_clock::now();
+  // a run stopped before its first iteration can still be resumed
+  WriteFileAtomically(paths_.checkpoint(), SealCheckpoint(SaveCheckpoint()));
 }
 
 void Trainer::Resume() {
@@ -304,8 +306,13 @@ Trainer::Outcome Trainer::Run(int64_t stop_after, const std::function<void(const
                               const std::atomic<bool>* interrupt) {
   int64_t done = 0;
   while (iteration_ < config_.iterations) {
-    if (stop_after >= 0 && done >= stop_after) return Outcome::kStopped;
-    if (interrupt && interrupt->load()) return Outcome::kStopped;
+    if ((stop_after >= 0 && done >= stop_after) || (interrupt && interrupt->load())) {
+      // keep every finished iteration, whatever checkpoint_every says
+      if (iteration_ % config_.checkpoint_every != 0) {
+        WriteFileAtomically(paths_.checkpoint(), SealCheckpoint(SaveCheckpoint()));
+      }
+      return Outcome::kStopped;
+    }
     const double before = Elapsed();
     Iterate();
     ++done;

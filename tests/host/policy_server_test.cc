@@ -90,7 +90,7 @@ TEST_F(PolicyServerTest, RefusesBadInputWithAMessage) {
   EXPECT_EQ(s_.evaluate(s_.ctx, bad, 0, &logp, nullptr, nullptr, &err_), SRL_ERR_INVALID_ARGUMENT);
   std::vector<double> theta(policy_.num_params(), 0.0);
   theta[3] = std::nan("");
-  const std::vector<double> before = policy_.params();
+  const AlignedVector<double> before = policy_.params();
   EXPECT_EQ(s_.set_params(s_.ctx, theta.data(), &err_), SRL_ERR_NUMERIC);
   EXPECT_STREQ(message_, "params[3] is not finite");
   EXPECT_EQ(policy_.params(), before);
@@ -100,7 +100,7 @@ TEST_F(PolicyServerTest, RefusesBadInputWithAMessage) {
 TEST_F(PolicyServerTest, OptimizerStepUsesTheBoundLearningRate) {
   std::vector<double> grad(policy_.num_params(), 0.0);
   grad[0] = 2.0;
-  const std::vector<double> before = policy_.params();
+  const AlignedVector<double> before = policy_.params();
   ASSERT_EQ(s_.optimizer_step(s_.ctx, grad.data(), &err_), SRL_OK);
   // Adam's first step moves each coordinate with a nonzero gradient by about lr
   EXPECT_NEAR(policy_.params()[0], before[0] - 0.01, 1e-8);

@@ -49,9 +49,9 @@ typedef struct srl_policy_service {
    * samples; `dlogp` or `dkl` may be NULL (treated as zero). Writes num_params doubles. */
   srl_status (*backward)(void* ctx, const int64_t* indices, int64_t count, const double* dlogp,
                          const double* dkl, double* grad, srl_error* err);
-  /* Fisher-vector product of the mean KL over the selected samples at theta, i.e. the
-   * Hessian of mean_j KL(pi_k || pi_theta) at theta = theta_k, applied to `v`, plus
-   * damping * v. Writes num_params doubles. */
+  /* Fisher information of pi_theta at the current theta, averaged over the selected
+   * samples, applied to `v`, plus damping * v. While theta = theta_k (as in CPO) this is
+   * the Hessian of mean_j KL(pi_k || pi_theta). Writes num_params doubles. */
   srl_status (*fisher_vector_product)(void* ctx, const int64_t* indices, int64_t count,
                                       const double* v, double damping, double* out,
                                       srl_error* err);

@@ -55,8 +55,10 @@ typedef enum srl_plugin_kind {
 
 /* One thing a plugin can create: an environment of a family, or an algorithm.
  * `config_schema` is a JSON object mapping each key to
- * {"type": "number"|"integer"|"boolean"|"string", "default": v, "min": x, "max": y,
- *  "choices": [...], "doc": "one line"}; "min", "max" and "choices" are optional.
+ * {"type": "number"|"integer"|"boolean"|"string"|"integer_array", "default": v,
+ *  "min": x, "max": y, "choices": [...], "nullable": true, "doc": "one line"};
+ * "min", "max" (bounds of a number, or of each element), "choices" and "nullable"
+ * (null allowed) are optional; the default must satisfy the spec.
  * The host validates a user's configuration against it and passes the plugin a
  * complete configuration (every key present) as a JSON object. */
 typedef struct srl_component {
