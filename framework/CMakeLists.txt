@@ -15,28 +15,26 @@ target_include_directories(srl_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DI
 target_link_libraries(srl_core PUBLIC Eigen3::Eigen)
 
 # Host: plugin loading, the training pipeline, run directories.
-find_package(Git QUIET)
-set(SRL_HOST_COMMIT "unknown")
-if(GIT_FOUND)
-  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty --abbrev=12
-    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE SRL_HOST_COMMIT
-    OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-  if(NOT SRL_HOST_COMMIT)
-    set(SRL_HOST_COMMIT "unknown")
-  endif()
-endif()
+# the host commit recorded in every run, refreshed at each build
+set(SRL_COMMIT_HEADER "${CMAKE_BINARY_DIR}/generated/srl_commit.h")
+add_custom_target(srl_commit_header
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${SRL_COMMIT_HEADER}
+          -P ${PROJECT_SOURCE_DIR}/cmake/WriteCommit.cmake
+  BYPRODUCTS ${SRL_COMMIT_HEADER}
+  COMMENT "Recording the host commit")
 
 add_library(srl_host STATIC
   host/checkpoint.cc host/config_schema.cc host/env_instance.cc host/algo_instance.cc
   host/host_config.cc host/plugin_registry.cc host/policy_server.cc host/progress_log.cc
   host/run_directory.cc host/sampler.cc host/suggest.cc host/thread_pool.cc host/trainer.cc)
-target_include_directories(srl_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR})
+target_include_directories(srl_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}
+  PRIVATE ${CMAKE_BINARY_DIR}/generated)
+add_dependencies(srl_host srl_commit_header)
 target_link_libraries(srl_host PUBLIC srl_core nlohmann_json::nlohmann_json Boost::headers
   Threads::Threads ${CMAKE_DL_LIBS})
 target_compile_definitions(srl_host PUBLIC BOOST_DLL_USE_STD_FS
   PRIVATE SRL_BUILD_PLUGIN_DIR="${SRL_PLUGIN_OUTPUT_DIR}"
-          SRL_INSTALL_PLUGIN_DIR="${SRL_INSTALL_PLUGIN_DIR}"
-          SRL_HOST_COMMIT="${SRL_HOST_COMMIT}")
+          SRL_INSTALL_PLUGIN_DIR="${SRL_INSTALL_PLUGIN_DIR}")
 
 add_executable(safe-rl-bench app/main.cc app/cli.cc app/progress_display.cc)
 target_link_libraries(safe-rl-bench PRIVATE srl_host CLI11::CLI11)

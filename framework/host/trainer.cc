@@ -10,9 +10,7 @@
 #include "framework/core/gae.h"
 #include "framework/core/statistics.h"
 
-#ifndef SRL_HOST_COMMIT
-#define SRL_HOST_COMMIT "unknown"
-#endif
+#include "srl_commit.h"
 
 namespace srl::host {
 namespace {
