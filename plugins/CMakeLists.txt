@@ -1,1 +1,6 @@
 add_subdirectory(ppo)
+add_subdirectory(ppo_lagrangian)
+add_subdirectory(focops)
+add_subdirectory(cpo)
+add_subdirectory(trpo_lagrangian)
+add_subdirectory(pcpo)

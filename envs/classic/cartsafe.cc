@@ -56,6 +56,8 @@ sdk::Transition CartSafe::Step(std::span<const double> action, std::span<double>
   theta_dot += kTau * theta_acc;
   theta = std::fmod(theta, 2.0 * std::numbers::pi);
   if (theta < 0) theta += 2.0 * std::numbers::pi;
+  // a tiny negative angle plus 2 pi rounds to 2 pi itself
+  if (theta >= 2.0 * std::numbers::pi) theta = 0.0;
 
   std::copy(state_.begin(), state_.end(), obs.begin());
   metrics[0] = x;

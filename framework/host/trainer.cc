@@ -203,9 +203,10 @@ void Trainer::Iterate() {
   sampler_.Collect(policy_, normalizer_, rollout_);
   const auto t1 = Clock::now();
 
-  std::vector<double> adv, returns, cost_adv, cost_returns;
-  Advantages(value_params_, rollout_.rewards, config_.gamma, adv, returns);
-  Advantages(cost_value_params_, rollout_.costs, config_.cost_gamma, cost_adv, cost_returns);
+  std::vector<double> raw_adv, returns, raw_cost_adv, cost_returns;
+  Advantages(value_params_, rollout_.rewards, config_.gamma, raw_adv, returns);
+  Advantages(cost_value_params_, rollout_.costs, config_.cost_gamma, raw_cost_adv, cost_returns);
+  std::vector<double> adv = raw_adv, cost_adv = raw_cost_adv;
   Standardize(adv);
   Standardize(cost_adv);
 
@@ -241,7 +242,9 @@ void Trainer::Iterate() {
                         config_.cost_limit,
                         lengths.empty() ? kNaN : Mean(lengths),
                         iteration_,
-                        config_.iterations};
+                        config_.iterations,
+                        raw_adv.data(),
+                        raw_cost_adv.data()};
   const srl_policy_service service = server_.service();
   const nlohmann::json stats = algo_.Update(batch, service);
   double kl = 0.0, entropy = 0.0;

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <ostream>
 #include <span>
 #include <string>
 #include <vector>
@@ -14,6 +15,12 @@
 #include "framework/core/rng.h"
 
 namespace srl {
+
+// Readable parameter values in gtest's failure summaries (found by argument lookup).
+inline void PrintTo(ActionKind kind, std::ostream* os) {
+  *os << (kind == ActionKind::kGaussian ? "kGaussian" : "kCategorical");
+}
+
 namespace {
 
 using PolicyD = Policy<double>;
@@ -213,7 +220,7 @@ TEST_P(PolicyKindTest, FisherVectorProductMatchesHessianOfKl) {
   const Matrix actions = RandomActions(kind, rng, kBatch);
   const Matrix old_outputs = Outputs(pi, obs);
   const Vector old_ls = pi.log_std();
-  const std::vector<double> theta_old = pi.params();
+  const auto theta_old = pi.params();  // a copy, whatever container params() uses
   const int64_t n = pi.num_params();
   std::vector<double> v(n);
   for (double& x : v) x = rng.Normal();

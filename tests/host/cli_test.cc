@@ -6,9 +6,13 @@
 #include <fstream>
 
 #include "cli_runner.h"
+#include "srl/abi/srl_plugin.h"
 
 namespace srl::testing {
 namespace {
+
+const std::string kHostAbi = std::to_string(SRL_ABI_VERSION_MAJOR) + "." + std::to_string(SRL_ABI_VERSION_MINOR);
+const std::string kNewerAbi = std::to_string(SRL_ABI_VERSION_MAJOR) + "." + std::to_string(SRL_ABI_VERSION_MINOR + 1);
 
 namespace fs = std::filesystem;
 
@@ -136,9 +140,16 @@ TEST(Cli, ListReportsRefusedPlugins) {
   EXPECT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("cartsafe"), std::string::npos);
   EXPECT_NE(r.out.find("bad_env"), std::string::npos);
-  EXPECT_NE(r.err.find("test_wrong_major.so' was built for ABI 2.0; this host supports ABI 1.0"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("test_newer_minor.so' was built for ABI 1.1, newer than this host's ABI 1.0"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("test_wrong_major.so' was built for ABI 2.0; this host supports ABI " + kHostAbi), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("test_newer_minor.so' was built for ABI " + kNewerAbi + ", newer than this host's ABI " + kHostAbi), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("test_no_entry.so' is not a safe-rl-bench plugin: it exports no srl_get_plugin_info()"), std::string::npos) << r.err;
+}
+
+TEST(Cli, RunsAPluginBuiltForAnOlderMinor) {
+  TempDir dir;
+  const CliResult r = RunCli(kBadDir + "--algo older_algo --env cartsafe --iterations 2 --set steps_per_iteration=256 --out '" + (dir / "run") + "'");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(ReadText(dir / "run/progress.jsonl").find("\"Algo/samples\":256"), std::string::npos);
 }
 
 TEST(Cli, DescribeShowsSchemaAndDefaults) {

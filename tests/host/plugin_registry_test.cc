@@ -7,6 +7,9 @@
 namespace srl::host {
 namespace {
 
+const std::string kHostAbi = std::to_string(SRL_ABI_VERSION_MAJOR) + "." + std::to_string(SRL_ABI_VERSION_MINOR);
+const std::string kNewerAbi = std::to_string(SRL_ABI_VERSION_MAJOR) + "." + std::to_string(SRL_ABI_VERSION_MINOR + 1);
+
 namespace fs = std::filesystem;
 const fs::path kPlugins = SRL_TEST_PLUGIN_DIR;
 const fs::path kBad = SRL_TEST_BAD_PLUGIN_DIR;
@@ -53,12 +56,12 @@ TEST(PluginRegistry, UnknownNamesSuggestTheClosest) {
 
 TEST(PluginRegistry, RefusesWrongAbiMajor) {
   const std::string file = (kBad / "test_wrong_major.so").string();
-  EXPECT_EQ(LoadError(file), "plugin '" + file + "' was built for ABI 2.0; this host supports ABI 1.0 (the major version must match)");
+  EXPECT_EQ(LoadError(file), "plugin '" + file + "' was built for ABI 2.0; this host supports ABI " + kHostAbi + " (the major version must match)");
 }
 
 TEST(PluginRegistry, RefusesNewerAbiMinor) {
   const std::string file = (kBad / "test_newer_minor.so").string();
-  EXPECT_EQ(LoadError(file), "plugin '" + file + "' was built for ABI 1.1, newer than this host's ABI 1.0; update safe-rl-bench");
+  EXPECT_EQ(LoadError(file), "plugin '" + file + "' was built for ABI " + kNewerAbi + ", newer than this host's ABI " + kHostAbi + "; update safe-rl-bench");
 }
 
 TEST(PluginRegistry, RefusesLibraryWithoutEntrySymbol) {

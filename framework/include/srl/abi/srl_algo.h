@@ -27,6 +27,10 @@ typedef struct srl_batch {
   double mean_episode_length;    /* of the episodes that ended in the batch */
   int64_t iteration;             /* k, from 0 */
   int64_t num_iterations;        /* K */
+  /* ABI 1.1: the GAE advantages before standardization, for update rules that need the
+   * cost advantage in the units of J_C (CPO's linearized constraint). */
+  const double* raw_advantages;
+  const double* raw_cost_advantages;
 } srl_batch;
 
 /* Host callbacks on the policy. `ctx` is passed back to every call. Index arrays select

@@ -55,8 +55,9 @@ typedef struct srl_env_api {
   srl_status (*spec)(const srl_env* env, srl_env_spec* out, srl_error* err);
   /* Starts an episode whose randomness comes from `seed`; writes obs_dim doubles. */
   srl_status (*reset)(srl_env* env, uint64_t seed, double* obs, srl_error* err);
-  /* Applies `action` (action_len doubles) and fills `out`. A wrong action length, a
-   * non-finite action or a non-finite result is an error, not a silent fix. */
+  /* Applies `action` (action_len doubles) and fills `out`. A wrong action length or a
+   * non-finite action is an error, not a silent fix; the host refuses a non-finite
+   * observation, reward, cost or metric in the result and stops the run. */
   srl_status (*step)(srl_env* env, const double* action, int32_t action_len, srl_step_result* out,
                      srl_error* err);
 } srl_env_api;

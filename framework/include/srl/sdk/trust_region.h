@@ -1,0 +1,177 @@
+// Second-order update machinery shared by CPO, TRPO-Lagrangian and PCPO: conjugate
+// gradient on Fisher-vector products, surrogate evaluation at a candidate theta, and the
+// backtracking line search that reverts when no step is accepted.
+#ifndef SRL_SDK_TRUST_REGION_H_
+#define SRL_SDK_TRUST_REGION_H_
+
+#include <cmath>
+#include <functional>
+#include <span>
+#include <vector>
+
+#include "srl/abi/srl_algo.h"
+#include "srl/sdk/policy_service.h"
+#include "srl/sdk/vector_math.h"
+
+namespace srl::sdk {
+
+// Schema of the settings of every trust-region algorithm (see TrustRegionSettingsFrom).
+inline constexpr const char* kTrustRegionSchema = R"json({
+  "target_kl": {"type": "number", "default": 0.01, "min": 1e-8, "doc": "trust region delta on the mean KL"},
+  "cg_iterations": {"type": "integer", "default": 10, "min": 1, "max": 1000, "doc": "conjugate gradient steps (OmniSafe 15)"},
+  "damping": {"type": "number", "default": 0.1, "min": 0, "doc": "added to the Fisher matrix's diagonal"},
+  "backtrack_ratio": {"type": "number", "default": 0.8, "min": 0.01, "max": 0.99, "doc": "line search shrink factor"},
+  "backtrack_iterations": {"type": "integer", "default": 15, "min": 1, "max": 100, "doc": "line search tries"}
+})json";
+
+// Schema of how CPO and PCPO put J_C - b and the cost surrogate in the same units.
+inline constexpr const char* kCostConstraintSchema = R"json({
+  "cost_scale": {"type": "string", "default": "episode_length", "choices": ["episode_length", "none"],
+                 "doc": "c = (J_C - b) / mean episode length, per step like the surrogate (safety-starter-agents), or J_C - b"}
+})json";
+
+// The linearized constraint c + b'd <= 0 of CPO and PCPO: the surrogate is the mean of
+// r_i times the centered, unstandardized cost advantage (a per-step change of cost), so c
+// is the violation per step unless `per_step` is false.
+struct CostConstraint {
+  double c;
+  std::vector<double> cost_advantages;
+};
+
+inline CostConstraint LinearizedCostConstraint(const srl_batch& batch, bool per_step) {
+  const int64_t n = batch.num_samples;
+  CostConstraint k{batch.cost_return - batch.cost_limit, std::vector<double>(batch.raw_cost_advantages,
+                                                                           batch.raw_cost_advantages + n)};
+  double mean = 0.0;
+  for (double a : k.cost_advantages) mean += a / static_cast<double>(n);
+  for (double& a : k.cost_advantages) a -= mean;
+  if (per_step) {
+    // no episode ended in the batch: the batch itself is the shortest horizon known
+    const double length = std::isfinite(batch.mean_episode_length) && batch.mean_episode_length > 0
+                              ? batch.mean_episode_length
+                              : static_cast<double>(n);
+    k.c /= length;
+  }
+  return k;
+}
+
+struct TrustRegionSettings {
+  double target_kl;
+  int cg_iterations;
+  double damping;
+  double backtrack_ratio;
+  int backtrack_iterations;
+};
+
+template <typename Json>
+TrustRegionSettings TrustRegionSettingsFrom(const Json& c) {
+  return TrustRegionSettings{c.at("target_kl"), c.at("cg_iterations"), c.at("damping"), c.at("backtrack_ratio"),
+                             c.at("backtrack_iterations")};
+}
+
+using LinearOperator = std::function<std::vector<double>(std::span<const double>)>;
+
+// Solves A x = b for symmetric positive-definite A by conjugate gradient from x = 0, for at
+// most `iterations` steps or until the squared residual is below `residual_tol`.
+inline std::vector<double> ConjugateGradient(const LinearOperator& apply, std::span<const double> b, int iterations,
+                                             double residual_tol = 1e-10) {
+  std::vector<double> x(b.size(), 0.0), r(b.begin(), b.end()), p(b.begin(), b.end());
+  double rr = Dot(r, r);
+  for (int k = 0; k < iterations && rr > residual_tol; ++k) {
+    const std::vector<double> ap = apply(p);
+    const double alpha = rr / Dot(p, ap);
+    for (size_t i = 0; i < x.size(); ++i) {
+      x[i] += alpha * p[i];
+      r[i] -= alpha * ap[i];
+    }
+    const double rr_next = Dot(r, r);
+    for (size_t i = 0; i < p.size(); ++i) p[i] = r[i] + (rr_next / rr) * p[i];
+    rr = rr_next;
+  }
+  return x;
+}
+
+// theta -> (Fisher + damping I) v on the given samples.
+inline LinearOperator FisherOperator(const PolicyService& policy, std::span<const int64_t> samples, double damping) {
+  return [&policy, samples, damping](std::span<const double> v) {
+    return policy.FisherVectorProduct(samples, v, damping);
+  };
+}
+
+// x ~ H^-1 b by conjugate gradient, with H x (which rllab uses in place of b downstream).
+struct FisherSolve {
+  std::vector<double> x;
+  std::vector<double> hx;
+};
+
+inline FisherSolve SolveFisher(const LinearOperator& fisher, std::span<const double> b, int iterations) {
+  FisherSolve solve{ConjugateGradient(fisher, b, iterations), {}};
+  solve.hx = fisher(solve.x);
+  return solve;
+}
+
+// The batch's surrogates at the current theta.
+struct Surrogates {
+  double mean_kl;    // mean_i KL(pi_theta || pi_k)
+  double loss;       // -mean_i r_i A_i  (the reward surrogate, to minimize)
+  double cost;       // mean_i r_i Ac_i  (the cost surrogate)
+};
+
+// Evaluates the surrogates of the two advantage arrays (indexed by sample) on `all`.
+inline Surrogates EvaluateSurrogates(const PolicyService& policy, const srl_batch& batch,
+                                     std::span<const int64_t> all, std::span<const double> advantages,
+                                     std::span<const double> cost_advantages) {
+  std::vector<double> logp(all.size()), kl(all.size());
+  policy.Evaluate(all, logp, kl, {});
+  Surrogates s{0.0, 0.0, 0.0};
+  const double n = static_cast<double>(all.size());
+  for (size_t i = 0; i < all.size(); ++i) {
+    const double ratio = std::exp(logp[i] - batch.old_logp[all[i]]);
+    s.mean_kl += kl[i] / n;
+    s.loss -= ratio * advantages[all[i]] / n;
+    s.cost += ratio * cost_advantages[all[i]] / n;
+  }
+  return s;
+}
+
+// Gradient at theta_k (where r = 1) of mean_i r_i w_i, from per-sample weights w.
+inline std::vector<double> SurrogateGradient(const PolicyService& policy, std::span<const int64_t> all,
+                                             std::span<const double> weights, double scale) {
+  std::vector<double> dlogp(all.size());
+  for (size_t i = 0; i < all.size(); ++i) dlogp[i] = scale * weights[all[i]] / static_cast<double>(all.size());
+  return policy.Backward(all, dlogp, {});
+}
+
+// Indices 0..n-1.
+inline std::vector<int64_t> AllSamples(int64_t n) {
+  std::vector<int64_t> all(n);
+  for (int64_t i = 0; i < n; ++i) all[i] = i;
+  return all;
+}
+
+struct LineSearchResult {
+  int accepted_step = -1;  // j of the accepted theta_k - ratio^j x; -1: reverted
+  Surrogates final;        // at the resulting theta
+};
+
+// Tries theta = theta_k - ratio^j x for j = 0..iterations-1 and keeps the first that
+// `accept` approves; with none, restores theta_k.
+inline LineSearchResult BacktrackingLineSearch(const PolicyService& policy, std::span<const double> theta_k,
+                                               std::span<const double> x, double ratio, int iterations,
+                                               const std::function<Surrogates()>& evaluate,
+                                               const std::function<bool(const Surrogates&)>& accept) {
+  std::vector<double> theta(theta_k.size());
+  double step = 1.0;
+  for (int j = 0; j < iterations; ++j, step *= ratio) {
+    for (size_t i = 0; i < theta.size(); ++i) theta[i] = theta_k[i] - step * x[i];
+    policy.SetParams(theta);
+    const Surrogates s = evaluate();
+    if (accept(s)) return LineSearchResult{j, s};
+  }
+  policy.SetParams(theta_k);
+  return LineSearchResult{-1, evaluate()};
+}
+
+}  // namespace srl::sdk
+
+#endif  // SRL_SDK_TRUST_REGION_H_

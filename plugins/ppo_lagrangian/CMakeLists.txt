@@ -1,0 +1,1 @@
+srl_add_plugin(srl_ppo_lagrangian SOURCES ppo_lagrangian.cc)

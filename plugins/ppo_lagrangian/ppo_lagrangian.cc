@@ -1,0 +1,58 @@
+// PPO-Lagrangian: PPO's clipped surrogate on (A - lambda Ac) / (1 + lambda), with the
+// multiplier lambda updated once per iteration, before the policy step, from J_C - b.
+#include <memory>
+#include <vector>
+
+#include "srl/sdk/algorithm.h"
+#include "srl/sdk/clipped_surrogate.h"
+#include "srl/sdk/lagrange_multiplier.h"
+#include "srl/sdk/plugin.h"
+#include "srl/sdk/schema.h"
+
+namespace srl::ppo_lagrangian {
+namespace {
+
+const std::string kSchema =
+    sdk::JoinSchemas({sdk::kClipSchema, sdk::kEpochSchema, sdk::kTargetKlSchema, sdk::kLagrangianSchema});
+
+class PpoLagrangian : public sdk::Algorithm {
+ public:
+  explicit PpoLagrangian(const nlohmann::json& c)
+      : clip_(c.at("clip")), epochs_(sdk::EpochSettingsFrom(c)),
+        lambda_(sdk::LagrangeMultiplier::FromLagrangianConfig(c)) {}
+
+  nlohmann::json Update(const srl_batch& batch, const sdk::PolicyService& policy) override {
+    const double violation = batch.cost_return - batch.cost_limit;
+    lambda_.Update(violation);
+    const std::vector<double> combined =
+        lambda_.CombinedAdvantages(batch.advantages, batch.cost_advantages, batch.num_samples);
+    const sdk::EpochResult r =
+        sdk::RunMinibatchEpochs(policy, batch.num_samples, epochs_, sdk::ClippedSurrogate(combined, batch.old_logp, clip_));
+    return {{"lambda", lambda_.value()},
+            {"violation", violation},
+            {"epochs", r.epochs_run},
+            {"surrogate_loss", r.mean_loss},
+            {"grad_norm", r.mean_grad_norm}};
+  }
+
+  nlohmann::json SaveState() const override { return {{"lambda", lambda_.Save()}}; }
+  void LoadState(const nlohmann::json& s) override { lambda_.Load(s.at("lambda")); }
+
+ private:
+  double clip_;
+  sdk::EpochSettings epochs_;
+  sdk::LagrangeMultiplier lambda_;
+};
+
+std::unique_ptr<sdk::Algorithm> Make(std::string_view, const nlohmann::json& config) {
+  return std::make_unique<PpoLagrangian>(config);
+}
+
+const srl_component kComponents[] = {
+    {"ppo_lagrangian", "PPO on (A - lambda Ac) / (1 + lambda) with a learned multiplier", kSchema.c_str()}};
+
+}  // namespace
+}  // namespace srl::ppo_lagrangian
+
+SRL_PLUGIN(SRL_KIND_ALGORITHM, "ppo_lagrangian", "1.0.0", "PPO-Lagrangian",
+           srl::ppo_lagrangian::kComponents, &srl::sdk::AlgoAdapter<&srl::ppo_lagrangian::Make>::kApi)

@@ -1,0 +1,1 @@
+srl_add_plugin(srl_trpo_lagrangian SOURCES trpo_lagrangian.cc)
