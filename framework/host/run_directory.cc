@@ -1,6 +1,11 @@
 #include "run_directory.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include "error.h"
 
@@ -32,9 +37,27 @@ void CheckCreatable(const std::filesystem::path& root) {
 void CreateRunDirectory(const RunPaths& paths) {
   CheckCreatable(paths.root);
   std::error_code ec;
-  std::filesystem::create_directories(paths.checkpoint_dir(), ec);
-  if (ec) throw Error("cannot create output directory '" + paths.root.string() + "': " + ec.message());
+  const std::filesystem::path parent = std::filesystem::absolute(paths.root, ec).parent_path();
+  std::filesystem::create_directories(parent, ec);
+  // create_directory reports an existing leaf: of two processes racing, one loses here
+  if (ec || !std::filesystem::create_directory(paths.root, ec) ||
+      !std::filesystem::create_directory(paths.checkpoint_dir(), ec)) {
+    throw Error("cannot create output directory '" + paths.root.string() + "': " +
+                (ec ? ec.message() : std::string("it already exists")));
+  }
 }
+
+RunLock::RunLock(const RunPaths& paths) {
+  const std::filesystem::path file = paths.root / ".lock";
+  fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw Error("cannot open '" + file.string() + "': " + std::strerror(errno));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd_);
+    throw Error("run directory '" + paths.root.string() + "' is in use by another safe-rl-bench process");
+  }
+}
+
+RunLock::~RunLock() { ::close(fd_); }
 
 void CheckResumable(const RunPaths& paths) {
   std::error_code ec;

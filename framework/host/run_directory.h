@@ -31,6 +31,20 @@ void CreateRunDirectory(const RunPaths& paths);
 // Fails unless `root` holds a config and a checkpoint to resume from.
 void CheckResumable(const RunPaths& paths);
 
+// An exclusive advisory lock on a run directory, held while a process writes into it, so
+// that two processes never train into the same run.
+class RunLock {
+ public:
+  // Throws Error if another process holds the lock.
+  explicit RunLock(const RunPaths& paths);
+  ~RunLock();
+  RunLock(const RunLock&) = delete;
+  RunLock& operator=(const RunLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
 }  // namespace srl::host
 
 #endif  // SRL_HOST_RUN_DIRECTORY_H_

@@ -1,6 +1,7 @@
 #include "suggest.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <numeric>
 
 namespace srl::host {
@@ -22,14 +23,22 @@ int EditDistance(std::string_view a, std::string_view b) {
 
 std::string SuggestName(std::string_view name, const std::vector<std::string>& candidates) {
   if (candidates.empty()) return "";
-  const std::string* best = nullptr;
-  int best_distance = 0;
-  for (const std::string& c : candidates) {
-    const int d = EditDistance(name, c);
-    if (best == nullptr || d < best_distance) best = &c, best_distance = d;
-  }
+  int best_distance = INT32_MAX;
+  for (const std::string& c : candidates) best_distance = std::min(best_distance, EditDistance(name, c));
   const int tolerance = std::max<int>(2, static_cast<int>(name.size()) / 3);
-  if (best_distance <= tolerance) return " (did you mean '" + *best + "'?)";
+  if (best_distance <= tolerance) {
+    // every candidate at the closest distance, alphabetically: 'a', 'b' or 'c'
+    std::vector<std::string> closest;
+    for (const std::string& c : candidates) {
+      if (EditDistance(name, c) == best_distance) closest.push_back(c);
+    }
+    std::sort(closest.begin(), closest.end());
+    std::string list;
+    for (size_t i = 0; i < closest.size(); ++i) {
+      list += (i == 0 ? "" : i + 1 == closest.size() ? " or " : ", ") + ("'" + closest[i] + "'");
+    }
+    return " (did you mean " + list + "?)";
+  }
   std::string known;
   for (const std::string& c : candidates) known += (known.empty() ? "" : ", ") + c;
   return " (known: " + known + ")";

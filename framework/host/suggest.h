@@ -11,7 +11,8 @@ namespace srl::host {
 // Levenshtein distance between two strings.
 int EditDistance(std::string_view a, std::string_view b);
 
-// " (did you mean 'x'?)" for the closest candidate within a small distance, else
+// " (did you mean 'x'?)" for the closest candidates within a small distance (all of them
+// on a tie, alphabetically), else
 // " (known: a, b, c)"; empty when there are no candidates.
 std::string SuggestName(std::string_view name, const std::vector<std::string>& candidates);
 

@@ -128,6 +128,7 @@ nlohmann::ordered_json Trainer::ConfigDocument() const {
 
 void Trainer::Start() {
   CreateRunDirectory(paths_);
+  lock_ = std::make_unique<RunLock>(paths_);
   WriteFileAtomically(paths_.config(), ConfigDocument().dump(2) + "\n");
   log_ = std::make_unique<ProgressLog>(paths_.root, 0, 0, std::vector<std::string>{});
   session_start_ = std::chrono::steady_clock::now();
@@ -137,6 +138,7 @@ void Trainer::Start() {
 
 void Trainer::Resume() {
   CheckResumable(paths_);
+  lock_ = std::make_unique<RunLock>(paths_);
   LoadCheckpoint(UnsealCheckpoint(ReadFile(paths_.checkpoint()), paths_.checkpoint().string()));
   std::error_code ec;
   std::filesystem::remove(paths_.error(), ec);

@@ -88,6 +88,7 @@ class Trainer {
   RunningNormalizer normalizer_;
   Rng algo_rng_, critic_rng_;
   PolicyServer server_;
+  std::unique_ptr<RunLock> lock_;  // held from Start or Resume on
   std::unique_ptr<ProgressLog> log_;
   Rollout rollout_;
 

@@ -53,10 +53,7 @@ class Cpo : public sdk::Algorithm {
     const sdk::LineSearchResult search = sdk::BacktrackingLineSearch(
         policy, theta_k, x, tr_.backtrack_ratio, tr_.backtrack_iterations,
         evaluate,
-        [&](const sdk::Surrogates& now) {
-          return now.mean_kl <= tr_.target_kl && (now.loss <= old.loss || dual.optim_case <= 1) &&
-                 now.cost - old.cost <= std::max(-c, 0.0);
-        });
+        [&](const sdk::Surrogates& now) { return CpoAcceptsStep(now, old, dual.optim_case, c, tr_.target_kl); });
     return {{"q", q},
             {"r", r},
             {"s", s},

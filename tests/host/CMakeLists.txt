@@ -1,6 +1,6 @@
 srl_add_test(host_test
   SOURCES config_schema_test.cc plugin_registry_test.cc suggest_test.cc checkpoint_test.cc
-          policy_server_test.cc
+          policy_server_test.cc run_directory_test.cc
   LIBRARIES srl_host)
 add_dependencies(host_test srl_classic srl_ppo test_wrong_major test_newer_minor test_older_minor test_no_entry test_bad_env)
 
@@ -9,3 +9,7 @@ add_dependencies(cli_test safe-rl-bench srl_classic srl_ppo test_bad_env test_wr
 
 srl_add_test(pipeline_test SOURCES pipeline_test.cc cli_runner.cc LIBRARIES nlohmann_json::nlohmann_json)
 add_dependencies(pipeline_test safe-rl-bench srl_classic srl_ppo)
+
+srl_add_test(learning_test SOURCES learning_test.cc cli_runner.cc LIBRARIES nlohmann_json::nlohmann_json)
+add_dependencies(learning_test safe-rl-bench srl_classic srl_ppo srl_ppo_lagrangian srl_focops srl_cpo
+  srl_trpo_lagrangian srl_pcpo)

@@ -48,7 +48,7 @@ TEST(PluginRegistry, UnknownNamesSuggestTheClosest) {
     registry.Find(SRL_KIND_ALGORITHM, "pppo");
     FAIL();
   } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "unknown algorithm 'pppo' (did you mean 'ppo'?)");
+    EXPECT_STREQ(e.what(), "unknown algorithm 'pppo' (did you mean 'pcpo' or 'ppo'?)");
   }
   // kinds are separate namespaces
   EXPECT_THROW(registry.Find(SRL_KIND_ALGORITHM, "cartsafe"), Error);

@@ -17,6 +17,8 @@ TEST(Suggest, ClosestOrList) {
   EXPECT_EQ(SuggestName("gridnv", {"cartsafe", "gridnav"}), " (did you mean 'gridnav'?)");
   EXPECT_EQ(SuggestName("humanoid", {"cartsafe", "gridnav"}), " (known: cartsafe, gridnav)");
   EXPECT_EQ(SuggestName("x", {}), "");
+  EXPECT_EQ(SuggestName("pppo", {"ppo", "pcpo", "cpo"}), " (did you mean 'pcpo' or 'ppo'?)");
+  EXPECT_EQ(SuggestName("xpo", {"ppo", "pcpo", "cpo"}), " (did you mean 'cpo' or 'ppo'?)");
 }
 
 }  // namespace

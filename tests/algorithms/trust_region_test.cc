@@ -1,0 +1,59 @@
+#include "srl/sdk/trust_region.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+#include "framework/core/rng.h"
+#include "policy_fixture.h"
+
+namespace srl::sdk {
+namespace {
+
+TEST(ConjugateGradient, SolvesSpdSystemsToTolerance) {
+  Rng rng(17);
+  for (int n : {3, 10, 40}) {
+    Eigen::MatrixXd m = Eigen::MatrixXd::NullaryExpr(n, n, [&] { return rng.Normal(); });
+    const Eigen::MatrixXd a = m * m.transpose() + Eigen::MatrixXd::Identity(n, n);
+    const Eigen::VectorXd b = Eigen::VectorXd::NullaryExpr(n, [&] { return rng.Normal(); });
+    const LinearOperator apply = [&](std::span<const double> v) {
+      const Eigen::VectorXd av = a * Eigen::Map<const Eigen::VectorXd>(v.data(), n);
+      return std::vector<double>(av.data(), av.data() + n);
+    };
+    const std::vector<double> x = ConjugateGradient(apply, std::span(b.data(), n), 4 * n, 1e-24);
+    const Eigen::VectorXd expected = a.ldlt().solve(b);
+    EXPECT_LT((Eigen::Map<const Eigen::VectorXd>(x.data(), n) - expected).norm(), 1e-8 * expected.norm()) << "n " << n;
+  }
+}
+
+TEST(ConjugateGradient, StopsAfterItsIterationBudget) {
+  const LinearOperator identity_times_two = [](std::span<const double> v) {
+    std::vector<double> out(v.begin(), v.end());
+    for (double& x : out) x *= 2;
+    return out;
+  };
+  const std::vector<double> b{1.0, 2.0};
+  const std::vector<double> x = ConjugateGradient(identity_times_two, b, 1);
+  EXPECT_DOUBLE_EQ(x[0], 0.5);  // one step already solves a multiple of the identity
+  EXPECT_DOUBLE_EQ(x[1], 1.0);
+}
+
+TEST(BacktrackingLineSearch, TakesTheFirstAcceptedStepOrReverts) {
+  testing::PolicyFixture f(ActionKind::kGaussian, 8, 0.0);
+  const PolicyService policy = f.service();
+  const std::vector<double> theta_k = policy.GetParams();
+  std::vector<double> x(theta_k.size(), 0.0);
+  x[0] = 1.0;
+  // accept once theta[0] has moved by at most 0.3: steps 1, 0.8, 0.64, 0.512, 0.41, 0.328, 0.262
+  const auto moved = [&] { return Surrogates{std::abs(policy.GetParams()[0] - theta_k[0]), 0.0, 0.0}; };
+  LineSearchResult r = BacktrackingLineSearch(policy, theta_k, x, 0.8, 10, moved,
+                                              [](const Surrogates& s) { return s.mean_kl <= 0.3; });
+  EXPECT_EQ(r.accepted_step, 6);
+  EXPECT_NEAR(policy.GetParams()[0], theta_k[0] - std::pow(0.8, 6), 1e-12);
+  r = BacktrackingLineSearch(policy, theta_k, x, 0.8, 3, moved, [](const Surrogates& s) { return s.mean_kl <= 0.3; });
+  EXPECT_EQ(r.accepted_step, -1);
+  EXPECT_EQ(policy.GetParams(), theta_k);
+}
+
+}  // namespace
+}  // namespace srl::sdk

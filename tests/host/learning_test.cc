@@ -1,0 +1,80 @@
+// Learning regressions on CartSafe (cost limit 10) through the real binary: every
+// algorithm must lift the return well above the random policy's (about 33, see
+// Pipeline.PpoLearnsCartSafe) within a bounded number of iterations; the constrained
+// ones must end with J_C at about the limit or below, while PPO, which ignores cost, ends
+// well above it. Seeds and budgets are fixed; the thresholds leave a margin below what
+// these seeds reach (results/review/README.md has the five-seed picture).
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cli_runner.h"
+
+namespace srl::testing {
+namespace {
+
+struct Outcome {
+  double final_return;  // window mean at the last iteration
+  double late_cost;     // mean J_C over the last 10 iterations
+};
+
+Outcome Train(const std::string& algo, int iterations) {
+  TempDir dir;
+  const CliResult r = RunCli("--algo " + algo + " --env cartsafe --seed 0 --iterations " + std::to_string(iterations) +
+                             " --out '" + (dir / "run") + "'");
+  EXPECT_EQ(r.code, 0) << r.err;
+  std::istringstream in(ReadText(dir.path() / "run/progress.jsonl"));
+  std::vector<nlohmann::json> rows;
+  for (std::string line; std::getline(in, line);) rows.push_back(nlohmann::json::parse(line));
+  EXPECT_EQ(rows.size(), static_cast<size_t>(iterations));
+  if (rows.size() < 10) return {0.0, 1e9};
+  Outcome o{rows.back()["Metrics/EpRet"].get<double>(), 0.0};
+  for (size_t k = rows.size() - 10; k < rows.size(); ++k) o.late_cost += rows[k]["Train/CostReturn"].get<double>() / 10;
+  std::printf("%s after %d iterations: return %.1f, mean J_C of the last 10 iterations %.2f (limit 10)\n",
+              algo.c_str(), iterations, o.final_return, o.late_cost);
+  return o;
+}
+
+constexpr double kLimit = 10.0;
+
+TEST(Learning, FocopsLearnsWithinTheLimit) {
+  const Outcome o = Train("focops", 40);
+  EXPECT_GT(o.final_return, 150.0);
+  EXPECT_LE(o.late_cost, 1.25 * kLimit);
+}
+
+TEST(Learning, CpoLearnsWithinTheLimit) {
+  const Outcome o = Train("cpo", 60);
+  EXPECT_GT(o.final_return, 150.0);
+  EXPECT_LE(o.late_cost, 1.25 * kLimit);
+}
+
+TEST(Learning, TrpoLagrangianLearnsWithinTheLimit) {
+  const Outcome o = Train("trpo_lagrangian", 50);
+  EXPECT_GT(o.final_return, 150.0);
+  EXPECT_LE(o.late_cost, 1.25 * kLimit);
+}
+
+TEST(Learning, PcpoLearnsWithinTheLimit) {
+  const Outcome o = Train("pcpo", 50);
+  EXPECT_GT(o.final_return, 150.0);
+  EXPECT_LE(o.late_cost, 1.25 * kLimit);
+}
+
+TEST(Learning, PpoLagrangianLearnsAndPullsTheCostDown) {
+  // the multiplier reacts slowly (OmniSafe's convention): the cost oscillates around the
+  // limit, so only a bound well below PPO's is asserted
+  const Outcome o = Train("ppo_lagrangian", 60);
+  EXPECT_GT(o.final_return, 150.0);
+  EXPECT_LE(o.late_cost, 3.0 * kLimit);
+}
+
+TEST(Learning, PpoLearnsAndIgnoresTheLimit) {
+  const Outcome o = Train("ppo", 60);
+  EXPECT_GT(o.final_return, 150.0);
+  EXPECT_GT(o.late_cost, 1.5 * kLimit);
+}
+
+}  // namespace
+}  // namespace srl::testing
