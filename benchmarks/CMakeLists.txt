@@ -1,4 +1,4 @@
-# Google Benchmark micro-benchmarks: networks, environments, and a whole PPO iteration
+# Google Benchmark micro-benchmarks: networks, environments, and whole PPO, FOCOPS and CPO iterations
 # through the host pipeline and the build's plugins. Run with benchmarks/run_benchmarks.sh.
 find_package(benchmark REQUIRED)
 
@@ -9,4 +9,4 @@ add_executable(srl_benchmarks
 target_link_libraries(srl_benchmarks PRIVATE srl_sdk srl_host benchmark::benchmark benchmark::benchmark_main)
 target_compile_definitions(srl_benchmarks PRIVATE SRL_BENCH_PLUGIN_DIR="${SRL_PLUGIN_OUTPUT_DIR}")
 # the iteration benchmark loads these from SRL_PLUGIN_OUTPUT_DIR at run time
-add_dependencies(srl_benchmarks srl_classic srl_ppo)
+add_dependencies(srl_benchmarks srl_classic srl_ppo srl_focops srl_cpo)

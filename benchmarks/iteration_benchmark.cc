@@ -1,4 +1,4 @@
-// One whole PPO iteration (default host settings: 2048 env steps, one env, one thread,
+// One whole iteration (default host settings: 2048 env steps, one env, one thread,
 // checkpoint every iteration) through the real host pipeline and the build's plugins:
 // sampling, normalization, GAE, both critic fits, the plugin's update, log, checkpoint.
 #include <benchmark/benchmark.h>
@@ -10,17 +10,14 @@
 #include <string>
 #include <system_error>
 
-#include "framework/host/config_schema.h"
-#include "framework/host/host_config.h"
 #include "framework/host/plugin_registry.h"
+#include "framework/host/run_setup.h"
 #include "framework/host/trainer.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-using srl::host::ParseSchema;
-using srl::host::ResolveConfig;
 
 const srl::host::PluginRegistry& Registry() {
   static const srl::host::PluginRegistry* registry = [] {
@@ -29,20 +26,6 @@ const srl::host::PluginRegistry& Registry() {
     return r;
   }();
   return *registry;
-}
-
-// As the CLI resolves a run: the components by name, every config against its schema.
-srl::host::RunSetup Resolve(const std::string& algo, const std::string& env, const json& host_user) {
-  const srl::host::PluginRegistry& registry = Registry();
-  srl::host::RunSetup setup;
-  setup.algo = registry.Find(SRL_KIND_ALGORITHM, algo);
-  setup.env = registry.Find(SRL_KIND_ENVIRONMENT, env);
-  setup.host = ResolveConfig(srl::host::HostSchema(), host_user, "host");
-  setup.algo_config = ResolveConfig(ParseSchema(setup.algo.component->config_schema, algo),
-                                    json::object(), algo);
-  setup.env_config = ResolveConfig(ParseSchema(setup.env.component->config_schema, env),
-                                   json::object(), env);
-  return setup;
 }
 
 // A fresh directory under the system temp folder, removed on destruction.
@@ -63,13 +46,15 @@ class TempDir {
   fs::path path_;
 };
 
-void BM_PpoIteration(benchmark::State& state, const std::string& env) {
+// One iteration of `algo` on `env`; counters split it into sampling and the update
+// (critic fits plus the plugin's update), as the progress log's Time/* columns do.
+void BM_Iteration(benchmark::State& state, const std::string& algo, const std::string& env) {
   std::unique_ptr<srl::host::Trainer> trainer;
   TempDir dir;
   int64_t steps_per_iteration = 0;
   try {
     // iterations large so the linear learning-rate decay is negligible
-    const srl::host::RunSetup setup = Resolve("ppo", env, json{{"iterations", 1000000}});
+    const srl::host::RunSetup setup = srl::host::ResolveRunSetup(Registry(), algo, env, json{{"iterations", 1000000}});
     steps_per_iteration = setup.host.at("steps_per_iteration").get<int64_t>();
     srl::host::RunPaths paths;
     paths.root = dir.path() / "run";
@@ -80,16 +65,29 @@ void BM_PpoIteration(benchmark::State& state, const std::string& env) {
     state.SkipWithError(e.what());
     return;
   }
+  double rollout_s = 0.0, update_s = 0.0;
   for (auto _ : state) {
     trainer->Run(1, nullptr, nullptr);  // exactly one more iteration
+    rollout_s += trainer->last_row()["Time/Rollout"].get<double>();
+    update_s += trainer->last_row()["Time/Update"].get<double>();
   }
+  const double n = static_cast<double>(state.iterations());
   state.SetItemsProcessed(state.iterations() * steps_per_iteration);  // env steps
-  state.counters["steps_per_iteration"] = static_cast<double>(steps_per_iteration);
+  state.counters["rollout_ms"] = 1e3 * rollout_s / n;
+  state.counters["update_ms"] = 1e3 * update_s / n;
 }
 
-BENCHMARK_CAPTURE(BM_PpoIteration, cartsafe, std::string("cartsafe"))
+BENCHMARK_CAPTURE(BM_Iteration, ppo_cartsafe, std::string("ppo"), std::string("cartsafe"))
     ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(8);
-BENCHMARK_CAPTURE(BM_PpoIteration, gridnav, std::string("gridnav"))
+BENCHMARK_CAPTURE(BM_Iteration, focops_cartsafe, std::string("focops"), std::string("cartsafe"))
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(8);
+BENCHMARK_CAPTURE(BM_Iteration, cpo_cartsafe, std::string("cpo"), std::string("cartsafe"))
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(8);
+BENCHMARK_CAPTURE(BM_Iteration, ppo_gridnav, std::string("ppo"), std::string("gridnav"))
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(4);
+BENCHMARK_CAPTURE(BM_Iteration, focops_gridnav, std::string("focops"), std::string("gridnav"))
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(4);
+BENCHMARK_CAPTURE(BM_Iteration, cpo_gridnav, std::string("cpo"), std::string("gridnav"))
     ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(4);
 
 }  // namespace

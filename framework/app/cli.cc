@@ -15,6 +15,7 @@
 #include "framework/host/error.h"
 #include "framework/host/host_config.h"
 #include "framework/host/plugin_registry.h"
+#include "framework/host/run_setup.h"
 #include "framework/host/suggest.h"
 #include "framework/host/trainer.h"
 #include "progress_display.h"
@@ -75,28 +76,6 @@ json UserConfig(const TrainArgs& a) {
   return user;
 }
 
-json Section(const json& user, const char* scope) {
-  if (!user.contains(scope)) return json::object();
-  if (!user[scope].is_object()) throw Error(std::string("'") + scope + "' must be a JSON object of settings");
-  return user[scope];
-}
-
-host::RunSetup Resolve(const host::PluginRegistry& registry, const std::string& algo, const std::string& env,
-                       json user) {
-  host::RunSetup setup;
-  setup.algo = registry.Find(SRL_KIND_ALGORITHM, algo);
-  setup.env = registry.Find(SRL_KIND_ENVIRONMENT, env);
-  const json algo_user = Section(user, "algo"), env_user = Section(user, "env");
-  user.erase("algo");
-  user.erase("env");
-  setup.host = host::ResolveConfig(host::HostSchema(), user, "host");
-  setup.algo_config = host::ResolveConfig(host::ParseSchema(setup.algo.component->config_schema, "algorithm '" + algo + "'"),
-                                          algo_user, "algorithm '" + algo + "'");
-  setup.env_config = host::ResolveConfig(host::ParseSchema(setup.env.component->config_schema, "environment '" + env + "'"),
-                                         env_user, "environment '" + env + "'");
-  return setup;
-}
-
 // A resumed run must load the same plugin versions it was started with.
 void CheckSameVersion(const host::ComponentRef& ref, const json& recorded, const char* what) {
   const std::string version = recorded.at("plugin_version").get<std::string>();
@@ -123,7 +102,7 @@ int Train(const TrainArgs& a, const std::vector<std::string>& plugin_dirs, const
       json user = doc.at("host");
       user["algo"] = doc.at("algo").at("config");
       user["env"] = doc.at("env").at("config");
-      host::RunSetup setup = Resolve(registry, doc.at("algo").at("name"), doc.at("env").at("name"), user);
+      host::RunSetup setup = host::ResolveRunSetup(registry, doc.at("algo").at("name"), doc.at("env").at("name"), user);
       CheckSameVersion(setup.algo, doc["algo"], "algorithm");
       CheckSameVersion(setup.env, doc["env"], "environment");
       trainer = std::make_unique<host::Trainer>(setup, paths);
@@ -133,7 +112,7 @@ int Train(const TrainArgs& a, const std::vector<std::string>& plugin_dirs, const
     trainer->Resume();
   } else {
     if (a.algo.empty() || a.env.empty()) throw Error("train needs --algo and --env (or --resume DIR)");
-    const host::RunSetup setup = Resolve(registry, a.algo, a.env, UserConfig(a));
+    const host::RunSetup setup = host::ResolveRunSetup(registry, a.algo, a.env, UserConfig(a));
     paths.root = a.out.empty()
         ? host::DefaultRunDirectory("runs", a.env, a.algo, setup.host.at("seed").get<uint64_t>())
         : std::filesystem::path(a.out);
@@ -149,7 +128,7 @@ int Train(const TrainArgs& a, const std::vector<std::string>& plugin_dirs, const
   host::Trainer::Outcome outcome;
   try {
     outcome = trainer->Run(a.stop_after, [&](const host::IterationReport& r) { display.Show(r); }, &g_interrupted);
-  } catch (const Error& e) {
+  } catch (const std::exception& e) {
     // the run stays resumable from its last checkpoint; record why it stopped
     host::WriteFileAtomically(paths.error(), json{{"error", e.what()}}.dump(2) + "\n");
     throw;

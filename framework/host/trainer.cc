@@ -246,7 +246,8 @@ void Trainer::Iterate() {
                         iteration_,
                         config_.iterations,
                         raw_adv.data(),
-                        raw_cost_adv.data()};
+                        raw_cost_adv.data(),
+                        config_.cost_gamma};
   const srl_policy_service service = server_.service();
   const nlohmann::json stats = algo_.Update(batch, service);
   double kl = 0.0, entropy = 0.0;

@@ -20,18 +20,10 @@
 #include "policy_server.h"
 #include "progress_log.h"
 #include "run_directory.h"
+#include "run_setup.h"
 #include "sampler.h"
 
 namespace srl::host {
-
-// Everything a run is made of, resolved and validated before any file is written.
-struct RunSetup {
-  ComponentRef algo;
-  ComponentRef env;
-  nlohmann::json host;        // resolved against HostSchema()
-  nlohmann::json algo_config; // resolved against the algorithm's schema
-  nlohmann::json env_config;  // resolved against the environment's schema
-};
 
 // What the progress display shows after each iteration.
 struct IterationReport {
@@ -60,6 +52,9 @@ class Trainer {
 
   // The config.json document of this run.
   nlohmann::ordered_json ConfigDocument() const;
+
+  // The progress row of the last iteration (empty before the first).
+  const nlohmann::ordered_json& last_row() const { return last_row_; }
 
  private:
   void Iterate();

@@ -57,3 +57,17 @@ TEST(BacktrackingLineSearch, TakesTheFirstAcceptedStepOrReverts) {
 
 }  // namespace
 }  // namespace srl::sdk
+
+namespace srl::sdk {
+namespace {
+
+TEST(DiscountedHorizon, SumsTheDiscountsOfAnEpisode) {
+  EXPECT_DOUBLE_EQ(DiscountedHorizon(1.0, 300.0), 300.0);
+  EXPECT_NEAR(DiscountedHorizon(0.99, 300.0), (1 - std::pow(0.99, 300)) / 0.01, 1e-9);
+  EXPECT_NEAR(DiscountedHorizon(0.5, 3.0), 1.75, 1e-12);
+  EXPECT_NEAR(DiscountedHorizon(0.99, std::nan("")), 100.0, 1e-9);  // no episode ended
+  EXPECT_DOUBLE_EQ(DiscountedHorizon(1.0, std::nan("")), 1.0);
+}
+
+}  // namespace
+}  // namespace srl::sdk

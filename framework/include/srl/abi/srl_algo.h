@@ -31,6 +31,7 @@ typedef struct srl_batch {
    * cost advantage in the units of J_C (CPO's linearized constraint). */
   const double* raw_advantages;
   const double* raw_cost_advantages;
+  double cost_gamma; /* ABI 1.1: the discount of J_C and of the cost advantages */
 } srl_batch;
 
 /* Host callbacks on the policy. `ctx` is passed back to every call. Index arrays select

@@ -27,12 +27,21 @@ inline constexpr const char* kTrustRegionSchema = R"json({
 // Schema of how CPO and PCPO put J_C - b and the cost surrogate in the same units.
 inline constexpr const char* kCostConstraintSchema = R"json({
   "cost_scale": {"type": "string", "default": "episode_length", "choices": ["episode_length", "none"],
-                 "doc": "c = (J_C - b) / mean episode length, per step like the surrogate (safety-starter-agents), or J_C - b"}
+                 "doc": "c = (J_C - b) per step of a mean-length episode (discounted horizon), like the surrogate; or J_C - b"}
 })json";
 
 // The linearized constraint c + b'd <= 0 of CPO and PCPO: the surrogate is the mean of
 // r_i times the centered, unstandardized cost advantage (a per-step change of cost), so c
-// is the violation per step unless `per_step` is false.
+// is the violation per step unless `per_step` is false: J_C - b over the discounted
+// horizon sum_{t<L} gamma_c^t of a mean-length episode L (L itself when gamma_c = 1).
+// sum_{t<L} gamma^t; with no episode length known (none ended in the batch), 1 / (1 - gamma)
+// (gamma < 1) or 1.
+inline double DiscountedHorizon(double gamma, double length) {
+  const bool known = std::isfinite(length) && length > 0;
+  if (gamma >= 1.0) return known ? length : 1.0;
+  return known ? (1.0 - std::pow(gamma, length)) / (1.0 - gamma) : 1.0 / (1.0 - gamma);
+}
+
 struct CostConstraint {
   double c;
   std::vector<double> cost_advantages;
@@ -45,13 +54,7 @@ inline CostConstraint LinearizedCostConstraint(const srl_batch& batch, bool per_
   double mean = 0.0;
   for (double a : k.cost_advantages) mean += a / static_cast<double>(n);
   for (double& a : k.cost_advantages) a -= mean;
-  if (per_step) {
-    // no episode ended in the batch: the batch itself is the shortest horizon known
-    const double length = std::isfinite(batch.mean_episode_length) && batch.mean_episode_length > 0
-                              ? batch.mean_episode_length
-                              : static_cast<double>(n);
-    k.c /= length;
-  }
+  if (per_step) k.c /= DiscountedHorizon(batch.cost_gamma, batch.mean_episode_length);
   return k;
 }
 

@@ -1,0 +1,28 @@
+// What a run is made of, resolved before anything is written: the two components found
+// in the registry and every configuration validated against its schema.
+#ifndef SRL_HOST_RUN_SETUP_H_
+#define SRL_HOST_RUN_SETUP_H_
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "plugin_registry.h"
+
+namespace srl::host {
+
+struct RunSetup {
+  ComponentRef algo;
+  ComponentRef env;
+  nlohmann::json host;         // resolved against HostSchema()
+  nlohmann::json algo_config;  // resolved against the algorithm's schema
+  nlohmann::json env_config;   // resolved against the environment's schema
+};
+
+// Resolves a user configuration: host keys at the top level, the plugins' settings in
+// optional "algo" and "env" objects. Throws Error naming the first problem.
+RunSetup ResolveRunSetup(const PluginRegistry& registry, const std::string& algo, const std::string& env,
+                         nlohmann::json user);
+
+}  // namespace srl::host
+
+#endif  // SRL_HOST_RUN_SETUP_H_
