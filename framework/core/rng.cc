@@ -3,6 +3,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "hash.h"
+
 namespace srl {
 namespace {
 
@@ -15,16 +17,6 @@ uint64_t SplitMix64(uint64_t& x) {
 
 uint64_t Rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
 
-// FNV-1a, to turn a stream name into a seed offset.
-uint64_t HashName(std::string_view name) {
-  uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : name) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
-
 }  // namespace
 
 Rng::Rng(uint64_t seed) {
@@ -33,7 +25,7 @@ Rng::Rng(uint64_t seed) {
 
 Rng Rng::Stream(uint64_t seed, std::string_view name, uint64_t index) {
   uint64_t mix = seed;
-  uint64_t a = SplitMix64(mix) ^ HashName(name);
+  uint64_t a = SplitMix64(mix) ^ Fnv1a64(name);
   uint64_t b = SplitMix64(a) ^ (index * 0xd1b54a32d192ed03ULL);
   return Rng(SplitMix64(b));
 }

@@ -7,20 +7,12 @@
 #include <unistd.h>
 
 #include "error.h"
+#include "framework/core/hash.h"
 
 namespace srl::host {
 namespace {
 
 constexpr std::string_view kMagic = "SRLCKPT1";
-
-uint64_t Fnv1a(std::string_view bytes) {
-  uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
 
 }  // namespace
 
@@ -33,7 +25,7 @@ const char* ByteReader::Take(size_t n) {
 
 std::string SealCheckpoint(const std::string& payload) {
   ByteWriter w;
-  const uint64_t checksum = Fnv1a(payload);
+  const uint64_t checksum = Fnv1a64(payload);
   std::string out(kMagic);
   w.Put<uint64_t>(payload.size());
   out += w.bytes();
@@ -52,7 +44,7 @@ std::string UnsealCheckpoint(const std::string& sealed, const std::string& file)
   if (sealed.size() != header + size + sizeof(uint64_t)) throw Error("checkpoint '" + file + "' is incomplete");
   std::memcpy(&checksum, sealed.data() + header + size, sizeof(checksum));
   std::string payload = sealed.substr(header, size);
-  if (Fnv1a(payload) != checksum) throw Error("checkpoint '" + file + "' is corrupt (checksum mismatch)");
+  if (Fnv1a64(payload) != checksum) throw Error("checkpoint '" + file + "' is corrupt (checksum mismatch)");
   return payload;
 }
 

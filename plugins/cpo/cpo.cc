@@ -53,7 +53,9 @@ class Cpo : public sdk::Algorithm {
     const sdk::LineSearchResult search = sdk::BacktrackingLineSearch(
         policy, theta_k, x, tr_.backtrack_ratio, tr_.backtrack_iterations,
         evaluate,
-        [&](const sdk::Surrogates& now) { return CpoAcceptsStep(now, old, dual.optim_case, c, tr_.target_kl); });
+        [&](const sdk::Surrogates& now) {
+          return sdk::ConstrainedStepAccepted(now, old, dual.optim_case > 1, c, tr_.target_kl);
+        });
     return {{"q", q},
             {"r", r},
             {"s", s},

@@ -54,8 +54,4 @@ CpoDual SolveCpoDual(double q, double r, double s, double c, double delta, doubl
   return d;
 }
 
-bool CpoAcceptsStep(const sdk::Surrogates& now, const sdk::Surrogates& old, int optim_case, double c, double delta) {
-  return now.mean_kl <= delta && (now.loss <= old.loss || optim_case <= 1) && now.cost - old.cost <= std::max(-c, 0.0);
-}
-
 }  // namespace srl::cpo

@@ -6,8 +6,6 @@
 #ifndef SRL_PLUGINS_CPO_CPO_DUAL_H_
 #define SRL_PLUGINS_CPO_CPO_DUAL_H_
 
-#include "srl/sdk/trust_region.h"
-
 namespace srl::cpo {
 
 struct CpoDual {
@@ -23,11 +21,6 @@ struct CpoDual {
 
 // `b_norm_sq` is b'b, for the "no cost gradient" test.
 CpoDual SolveCpoDual(double q, double r, double s, double c, double delta, double b_norm_sq);
-
-// CPO's line-search acceptance: the mean KL is within delta, the reward surrogate did not
-// get worse (required only when the dual was feasible, case > 1), and the cost surrogate
-// rose by at most max(-c, 0).
-bool CpoAcceptsStep(const sdk::Surrogates& now, const sdk::Surrogates& old, int optim_case, double c, double delta);
 
 }  // namespace srl::cpo
 

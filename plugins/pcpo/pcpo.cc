@@ -47,10 +47,7 @@ class Pcpo : public sdk::Algorithm {
     const sdk::LineSearchResult search = sdk::BacktrackingLineSearch(
         policy, theta_k, x, tr_.backtrack_ratio, tr_.backtrack_iterations,
         evaluate,
-        [&](const sdk::Surrogates& now) {
-          return now.mean_kl <= tr_.target_kl && (now.loss <= old.loss || c > 0) &&
-                 now.cost - old.cost <= std::max(-c, 0.0);
-        });
+        [&](const sdk::Surrogates& now) { return sdk::ConstrainedStepAccepted(now, old, c <= 0, c, tr_.target_kl); });
     return {{"q", q},
             {"s", s},
             {"c", c},

@@ -177,17 +177,5 @@ TEST(CpoDual, CasesFollowTheSignsOfCAndB) {
   EXPECT_NEAR(recovery.nu, std::sqrt(2 * delta / s), 1e-9);
 }
 
-TEST(CpoLineSearch, AcceptanceRejectsEachBrokenTest) {
-  const sdk::Surrogates old{0.0, -0.1, 0.0};
-  const double delta = 0.01;
-  EXPECT_TRUE(CpoAcceptsStep({0.005, -0.2, 0.0}, old, 2, -0.1, delta));
-  EXPECT_FALSE(CpoAcceptsStep({0.02, -0.2, 0.0}, old, 2, -0.1, delta));  // KL beyond delta
-  EXPECT_FALSE(CpoAcceptsStep({0.005, 0.0, 0.0}, old, 2, -0.1, delta));  // reward surrogate got worse
-  EXPECT_TRUE(CpoAcceptsStep({0.005, 0.0, -0.1}, old, 1, 0.1, delta));   // ... allowed while recovering
-  EXPECT_FALSE(CpoAcceptsStep({0.005, -0.2, 0.11}, old, 2, -0.1, delta)); // cost rose more than -c
-  EXPECT_TRUE(CpoAcceptsStep({0.005, -0.2, 0.09}, old, 2, -0.1, delta));
-  EXPECT_FALSE(CpoAcceptsStep({0.005, -0.2, 0.01}, old, 1, 0.1, delta));  // infeasible: cost must not rise
-}
-
 }  // namespace
 }  // namespace srl::cpo

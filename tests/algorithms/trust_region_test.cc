@@ -61,6 +61,18 @@ TEST(BacktrackingLineSearch, TakesTheFirstAcceptedStepOrReverts) {
 namespace srl::sdk {
 namespace {
 
+TEST(ConstrainedStepAccepted, RejectsEachBrokenTest) {
+  const Surrogates old{0.0, -0.1, 0.0};
+  const double delta = 0.01;
+  EXPECT_TRUE(ConstrainedStepAccepted({0.005, -0.2, 0.0}, old, true, -0.1, delta));
+  EXPECT_FALSE(ConstrainedStepAccepted({0.02, -0.2, 0.0}, old, true, -0.1, delta));   // KL beyond delta
+  EXPECT_FALSE(ConstrainedStepAccepted({0.005, 0.0, 0.0}, old, true, -0.1, delta));   // reward surrogate worse
+  EXPECT_TRUE(ConstrainedStepAccepted({0.005, 0.0, -0.1}, old, false, 0.1, delta));   // ... allowed if not required
+  EXPECT_FALSE(ConstrainedStepAccepted({0.005, -0.2, 0.11}, old, true, -0.1, delta));  // cost rose more than -c
+  EXPECT_TRUE(ConstrainedStepAccepted({0.005, -0.2, 0.09}, old, true, -0.1, delta));
+  EXPECT_FALSE(ConstrainedStepAccepted({0.005, -0.2, 0.01}, old, false, 0.1, delta));  // infeasible: cost must not rise
+}
+
 TEST(DiscountedHorizon, SumsTheDiscountsOfAnEpisode) {
   EXPECT_DOUBLE_EQ(DiscountedHorizon(1.0, 300.0), 300.0);
   EXPECT_NEAR(DiscountedHorizon(0.99, 300.0), (1 - std::pow(0.99, 300)) / 0.01, 1e-9);

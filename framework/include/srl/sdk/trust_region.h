@@ -4,6 +4,7 @@
 #ifndef SRL_SDK_TRUST_REGION_H_
 #define SRL_SDK_TRUST_REGION_H_
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <span>
@@ -150,6 +151,16 @@ inline std::vector<int64_t> AllSamples(int64_t n) {
   std::vector<int64_t> all(n);
   for (int64_t i = 0; i < n; ++i) all[i] = i;
   return all;
+}
+
+// The line-search acceptance of CPO and PCPO: the mean KL is within delta, the reward
+// surrogate did not get worse (when `require_improvement`: CPO while its dual is
+// feasible, PCPO while the constraint holds), and the cost surrogate rose by at most
+// max(-c, 0).
+inline bool ConstrainedStepAccepted(const Surrogates& now, const Surrogates& old, bool require_improvement, double c,
+                                    double delta) {
+  return now.mean_kl <= delta && (now.loss <= old.loss || !require_improvement) &&
+         now.cost - old.cost <= std::max(-c, 0.0);
 }
 
 struct LineSearchResult {

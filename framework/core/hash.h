@@ -1,0 +1,21 @@
+// FNV-1a, a small stable 64-bit hash for stream names and checkpoint checksums.
+#ifndef SRL_CORE_HASH_H_
+#define SRL_CORE_HASH_H_
+
+#include <cstdint>
+#include <string_view>
+
+namespace srl {
+
+inline uint64_t Fnv1a64(std::string_view bytes) {
+  uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+}  // namespace srl
+
+#endif  // SRL_CORE_HASH_H_
