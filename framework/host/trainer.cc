@@ -277,7 +277,7 @@ void Trainer::Iterate() {
   row["TotalEnvSteps"] = total_steps_;
   AddWindow(row, "Metrics/EpRet", rets);
   AddWindow(row, "Metrics/EpCost", costs);
-  row["Metrics/EpCostSum"] = cost_sums.empty() ? nlohmann::json(nullptr) : nlohmann::json(Mean(cost_sums));
+  AddWindow(row, "Metrics/EpCostSum", cost_sums);
   row["Metrics/EpLen"] = lens.empty() ? nlohmann::json(nullptr) : nlohmann::json(Mean(lens));
   row["Metrics/EpisodesEnded"] = rollout_.episodes.size();
   row["Train/CostReturn"] = cost_return;
@@ -298,6 +298,7 @@ void Trainer::Iterate() {
   row["Time/Update"] = update_s;
   row["Time/Total"] = Elapsed();
   row["Time/FPS"] = static_cast<double>(config_.steps_per_iteration) / std::max(rollout_s + update_s, 1e-9);
+  row["Time/RolloutFPS"] = static_cast<double>(config_.steps_per_iteration) / std::max(rollout_s, 1e-9);
   log_->Append(row);
   last_row_ = row;
 
