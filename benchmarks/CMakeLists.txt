@@ -10,3 +10,7 @@ target_link_libraries(srl_benchmarks PRIVATE srl_sdk srl_host benchmark::benchma
 target_compile_definitions(srl_benchmarks PRIVATE SRL_BENCH_PLUGIN_DIR="${SRL_PLUGIN_OUTPUT_DIR}")
 # the iteration benchmark loads these from SRL_PLUGIN_OUTPUT_DIR at run time
 add_dependencies(srl_benchmarks srl_classic srl_ppo srl_focops srl_cpo)
+
+# cost floor of GridNav layouts, for the review's analysis
+add_executable(srl_gridnav_paths gridnav_paths.cc ${PROJECT_SOURCE_DIR}/envs/classic/gridnav.cc)
+target_link_libraries(srl_gridnav_paths PRIVATE srl_sdk)
