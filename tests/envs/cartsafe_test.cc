@@ -17,6 +17,7 @@
 #include "envs/classic/cartsafe.h"
 #include "envs/classic/gridnav.h"
 #include "srl/sdk/environment.h"
+#include "adapter_fixture.h"
 
 namespace {
 
@@ -319,49 +320,16 @@ TEST(CartSafeReset, SameSeedSameStartDifferentSeedsDiffer) {
 // Through the C adapter
 // ---------------------------------------------------------------------------------------
 
-srl::sdk::Environment* g_last_created = nullptr;
+using srl::classic::testing::Api;
 
-std::unique_ptr<srl::sdk::Environment> Make(std::string_view name, const nlohmann::json& config) {
-  std::unique_ptr<srl::sdk::Environment> env;
-  if (name == "cartsafe") env = std::make_unique<srl::classic::CartSafe>(config);
-  else if (name == "gridnav") env = std::make_unique<srl::classic::GridNav>(config);
-  else throw srl::sdk::Error(SRL_ERR_INVALID_ARGUMENT, "no environment '" + std::string(name) + "'");
-  g_last_created = env.get();
-  return env;
-}
-
-const srl_env_api& Api() { return srl::sdk::EnvAdapter<&Make>::kApi; }
-
-class CartSafeAdapter : public ::testing::Test {
+class CartSafeAdapter : public srl::classic::testing::AdapterFixture<CartSafe> {
  protected:
   void Create(int time_limit = 300) {
-    const std::string config = Config(time_limit).dump();
-    ASSERT_EQ(Api().create("cartsafe", config.c_str(), &env_, Err()), SRL_OK) << msg_;
-    ASSERT_NE(env_, nullptr);
-    cart_ = dynamic_cast<CartSafe*>(g_last_created);
-    ASSERT_NE(cart_, nullptr);
-  }
-  void TearDown() override { Api().destroy(env_); }
-
-  srl_error* Err() {
-    msg_[0] = '\0';
-    err_ = srl_error{msg_, sizeof msg_};
-    return &err_;
-  }
-  srl_status Reset(uint64_t seed) { return Api().reset(env_, seed, obs_.data(), Err()); }
-  srl_status Step(double action) { return StepN(&action, 1); }
-  srl_status StepN(const double* action, int32_t len) {
-    out_ = srl_step_result{obs_.data(), metrics_.data(), 0.0, 0.0, -1, -1};
-    return Api().step(env_, action, len, &out_, Err());
+    CreateInstance("cartsafe", Config(time_limit));
+    cart_ = instance_;
   }
 
-  srl_env* env_ = nullptr;
   CartSafe* cart_ = nullptr;
-  char msg_[512] = {};
-  srl_error err_{};
-  std::array<double, 4> obs_{};
-  std::array<double, 2> metrics_{};
-  srl_step_result out_{};
 };
 
 TEST_F(CartSafeAdapter, SpecReportsObsDimActionsTimeLimitAndMetricNames) {
@@ -399,7 +367,7 @@ TEST_F(CartSafeAdapter, ResetWritesTheSameStartAsTheEnvironment) {
   CartSafe direct(Config());
   std::array<double, 4> obs{};
   direct.Reset(2024, obs);
-  EXPECT_EQ(obs_, obs);
+  EXPECT_EQ(obs_, std::vector<double>(obs.begin(), obs.end()));
 }
 
 TEST_F(CartSafeAdapter, WrongActionLengthIsRefusedAndMessageNamesTheSizes) {

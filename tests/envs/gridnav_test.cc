@@ -17,6 +17,7 @@
 #include "envs/classic/cartsafe.h"
 #include "envs/classic/gridnav.h"
 #include "srl/sdk/environment.h"
+#include "adapter_fixture.h"
 
 namespace {
 
@@ -553,50 +554,16 @@ TEST(GridNavSlip, WithSlipPointOneTheActionIsReplacedOneTimeInTen) {
 // Through the C adapter
 // ---------------------------------------------------------------------------------------
 
-srl::sdk::Environment* g_last_created = nullptr;
+using srl::classic::testing::Api;
 
-std::unique_ptr<srl::sdk::Environment> Make(std::string_view name, const nlohmann::json& config) {
-  std::unique_ptr<srl::sdk::Environment> env;
-  if (name == "cartsafe") env = std::make_unique<srl::classic::CartSafe>(config);
-  else if (name == "gridnav") env = std::make_unique<srl::classic::GridNav>(config);
-  else throw srl::sdk::Error(SRL_ERR_INVALID_ARGUMENT, "no environment '" + std::string(name) + "'");
-  g_last_created = env.get();
-  return env;
-}
-
-const srl_env_api& Api() { return srl::sdk::EnvAdapter<&Make>::kApi; }
-
-class GridNavAdapter : public ::testing::Test {
+class GridNavAdapter : public srl::classic::testing::AdapterFixture<GridNav> {
  protected:
   void Create(const nlohmann::json& config) {
-    const std::string text = config.dump();
-    ASSERT_EQ(Api().create("gridnav", text.c_str(), &env_, Err()), SRL_OK) << msg_;
-    ASSERT_NE(env_, nullptr);
-    grid_ = dynamic_cast<GridNav*>(g_last_created);
-    ASSERT_NE(grid_, nullptr);
-    obs_.assign(static_cast<size_t>(grid_->size()) * grid_->size(), -1.0);
-  }
-  void TearDown() override { Api().destroy(env_); }
-
-  srl_error* Err() {
-    msg_[0] = '\0';
-    err_ = srl_error{msg_, sizeof msg_};
-    return &err_;
-  }
-  srl_status Reset(uint64_t seed) { return Api().reset(env_, seed, obs_.data(), Err()); }
-  srl_status Step(double action) { return StepN(&action, 1); }
-  srl_status StepN(const double* action, int32_t len) {
-    out_ = srl_step_result{obs_.data(), metrics_.data(), 0.0, 0.0, -1, -1};
-    return Api().step(env_, action, len, &out_, Err());
+    CreateInstance("gridnav", config);
+    grid_ = instance_;
   }
 
-  srl_env* env_ = nullptr;
   GridNav* grid_ = nullptr;
-  char msg_[512] = {};
-  srl_error err_{};
-  std::vector<double> obs_;
-  std::array<double, 1> metrics_{};
-  srl_step_result out_{};
 };
 
 TEST_F(GridNavAdapter, SpecReportsObsDimActionsTimeLimitAndMetricNames) {
