@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages safe-rl-bench builds against, only those missing.
 # Idempotent: a second run installs nothing. Works as root; uses sudo otherwise.
+#   scripts/setup.sh            what the build and the tests need
+#   scripts/setup.sh --plots    also matplotlib, for benchmarks/plot_curves.py
 set -euo pipefail
 
 packages=(
@@ -8,6 +10,12 @@ packages=(
   libeigen3-dev libmujoco-dev libnlopt-dev libnlopt-cxx-dev libboost-dev
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
 )
+
+case "${1:-}" in
+  "") ;;
+  --plots) packages+=(python3-matplotlib) ;;
+  *) echo "setup: unknown option '$1' (known: --plots)" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${packages[@]}"; do
