@@ -12,7 +12,7 @@
 namespace srl::host {
 namespace {
 
-constexpr std::string_view kMagic = "SRLCKPT1";
+constexpr std::string_view kMagic = "SRLCKPT2";
 
 }  // namespace
 
@@ -36,8 +36,13 @@ std::string SealCheckpoint(const std::string& payload) {
 
 std::string UnsealCheckpoint(const std::string& sealed, const std::string& file) {
   const size_t header = kMagic.size() + sizeof(uint64_t);
-  if (sealed.size() < header + sizeof(uint64_t) || sealed.compare(0, kMagic.size(), kMagic) != 0) {
+  if (sealed.size() < header + sizeof(uint64_t) || sealed.compare(0, kMagic.size() - 1, kMagic, 0, kMagic.size() - 1) != 0) {
     throw Error("'" + file + "' is not a safe-rl-bench checkpoint");
+  }
+  if (sealed.compare(0, kMagic.size(), kMagic) != 0) {
+    // format 1 held double-precision networks
+    throw Error("checkpoint '" + file + "' has format " + sealed.substr(0, kMagic.size()) + "; this build reads " +
+                std::string(kMagic) + " (resume it with the build that wrote it)");
   }
   uint64_t size, checksum;
   std::memcpy(&size, sealed.data() + kMagic.size(), sizeof(size));

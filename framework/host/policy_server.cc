@@ -9,8 +9,6 @@
 namespace srl::host {
 namespace {
 
-PolicyServer& Self(void* ctx) { return *static_cast<PolicyServer*>(ctx); }
-
 void CheckFinite(const double* values, int64_t n, const char* what) {
   for (int64_t i = 0; i < n; ++i) {
     if (!std::isfinite(values[i])) {
@@ -19,20 +17,36 @@ void CheckFinite(const double* values, int64_t n, const char* what) {
   }
 }
 
+template <typename T>
+PolicyServer<T>& Self(void* ctx) {
+  return *static_cast<PolicyServer<T>*>(ctx);
+}
+
+// `values` converted to T into `out` (null stays null).
+template <typename T>
+const T* Convert(const double* values, int64_t n, AlignedVector<T>& out) {
+  if (values == nullptr) return nullptr;
+  out.assign(values, values + n);
+  return out.data();
+}
+
 }  // namespace
 
-void PolicyServer::Bind(const PolicyBatch& batch, double learning_rate) {
+template <typename T>
+void PolicyServer<T>::Bind(const PolicyBatch<T>& batch, double learning_rate) {
   batch_ = batch;
   learning_rate_ = learning_rate;
 }
 
-srl_policy_service PolicyServer::service() {
+template <typename T>
+srl_policy_service PolicyServer<T>::service() {
   return srl_policy_service{sizeof(srl_policy_service), this,     &NumParams, &GetParams,
                             &SetParams,                 &Evaluate, &Backward,  &FisherVectorProduct,
                             &OptimizerStep,             &Permutation};
 }
 
-void PolicyServer::Gather(const int64_t* indices, int64_t count) {
+template <typename T>
+void PolicyServer<T>::Gather(const int64_t* indices, int64_t count) {
   const int64_t n = batch_.obs->cols();
   if (indices == nullptr || count <= 0) throw sdk::Error(SRL_ERR_INVALID_ARGUMENT, "empty index set");
   for (int64_t j = 0; j < count; ++j) {
@@ -47,86 +61,107 @@ void PolicyServer::Gather(const int64_t* indices, int64_t count) {
   old_outputs_ = (*batch_.old_outputs)(Eigen::all, idx);
 }
 
-void PolicyServer::BatchMeans(double& kl, double& entropy) {
+template <typename T>
+void PolicyServer<T>::BatchMeans(double& kl, double& entropy) {
   const int64_t n = batch_.obs->cols();
-  Eigen::VectorXd k(n), e(n);
+  typename Policy<T>::Vector k(n), e(n);
   policy_.Evaluate(*batch_.obs, *batch_.actions, *batch_.old_outputs, batch_.old_log_std, nullptr,
                    k.data(), e.data());
-  kl = k.mean();
-  entropy = e.mean();
+  kl = static_cast<double>(k.template cast<double>().mean());
+  entropy = static_cast<double>(e.template cast<double>().mean());
 }
 
-int64_t PolicyServer::NumParams(void* ctx) { return Self(ctx).policy_.num_params(); }
+template <typename T>
+int64_t PolicyServer<T>::NumParams(void* ctx) {
+  return Self<T>(ctx).policy_.num_params();
+}
 
-srl_status PolicyServer::GetParams(void* ctx, double* out, srl_error* err) {
+template <typename T>
+srl_status PolicyServer<T>::GetParams(void* ctx, double* out, srl_error* err) {
   return sdk::Guard(err, [&] {
-    const auto& theta = Self(ctx).policy_.params();
+    const auto& theta = Self<T>(ctx).policy_.params();
     std::copy(theta.begin(), theta.end(), out);
   });
 }
 
-srl_status PolicyServer::SetParams(void* ctx, const double* params, srl_error* err) {
+template <typename T>
+srl_status PolicyServer<T>::SetParams(void* ctx, const double* params, srl_error* err) {
   return sdk::Guard(err, [&] {
-    auto& theta = Self(ctx).policy_.params();
+    auto& theta = Self<T>(ctx).policy_.params();
     CheckFinite(params, static_cast<int64_t>(theta.size()), "params");
     std::copy(params, params + theta.size(), theta.begin());
   });
 }
 
-srl_status PolicyServer::Evaluate(void* ctx, const int64_t* indices, int64_t count, double* logp,
-                                  double* kl, double* entropy, srl_error* err) {
+template <typename T>
+srl_status PolicyServer<T>::Evaluate(void* ctx, const int64_t* indices, int64_t count, double* logp,
+                                     double* kl, double* entropy, srl_error* err) {
   return sdk::Guard(err, [&] {
-    PolicyServer& s = Self(ctx);
+    PolicyServer& s = Self<T>(ctx);
     s.Gather(indices, count);
-    s.policy_.Evaluate(s.obs_, s.actions_, s.old_outputs_, s.batch_.old_log_std, logp, kl, entropy);
+    for (auto* buffer : {&s.logp_, &s.kl_, &s.entropy_}) buffer->resize(count);
+    s.policy_.Evaluate(s.obs_, s.actions_, s.old_outputs_, s.batch_.old_log_std, logp ? s.logp_.data() : nullptr,
+                       kl ? s.kl_.data() : nullptr, entropy ? s.entropy_.data() : nullptr);
+    if (logp) std::copy(s.logp_.begin(), s.logp_.end(), logp);
+    if (kl) std::copy(s.kl_.begin(), s.kl_.end(), kl);
+    if (entropy) std::copy(s.entropy_.begin(), s.entropy_.end(), entropy);
   });
 }
 
-srl_status PolicyServer::Backward(void* ctx, const int64_t* indices, int64_t count,
-                                  const double* dlogp, const double* dkl, double* grad,
-                                  srl_error* err) {
+template <typename T>
+srl_status PolicyServer<T>::Backward(void* ctx, const int64_t* indices, int64_t count,
+                                     const double* dlogp, const double* dkl, double* grad,
+                                     srl_error* err) {
   return sdk::Guard(err, [&] {
-    PolicyServer& s = Self(ctx);
+    PolicyServer& s = Self<T>(ctx);
     s.Gather(indices, count);
     if (dlogp) CheckFinite(dlogp, count, "dlogp");
     if (dkl) CheckFinite(dkl, count, "dkl");
+    const T* dlogp_t = Convert(dlogp, count, s.logp_);
+    const T* dkl_t = Convert(dkl, count, s.kl_);
     s.out_.resize(s.policy_.num_params());
-    s.policy_.Backward(s.obs_, s.actions_, s.old_outputs_, s.batch_.old_log_std, dlogp, dkl, s.out_.data());
+    s.policy_.Backward(s.obs_, s.actions_, s.old_outputs_, s.batch_.old_log_std, dlogp_t, dkl_t, s.out_.data());
     std::copy(s.out_.begin(), s.out_.end(), grad);
   });
 }
 
-srl_status PolicyServer::FisherVectorProduct(void* ctx, const int64_t* indices, int64_t count,
-                                             const double* v, double damping, double* out,
-                                             srl_error* err) {
+template <typename T>
+srl_status PolicyServer<T>::FisherVectorProduct(void* ctx, const int64_t* indices, int64_t count,
+                                                const double* v, double damping, double* out,
+                                                srl_error* err) {
   return sdk::Guard(err, [&] {
-    PolicyServer& s = Self(ctx);
+    PolicyServer& s = Self<T>(ctx);
     s.Gather(indices, count);
     const int64_t n = s.policy_.num_params();
     CheckFinite(v, n, "v");
-    s.in_.assign(v, v + n);
     s.out_.resize(n);
-    s.policy_.FisherVectorProduct(s.obs_, s.in_.data(), s.out_.data());
-    for (int64_t i = 0; i < n; ++i) out[i] = s.out_[i] + damping * v[i];
+    s.policy_.FisherVectorProduct(s.obs_, Convert(v, n, s.in_), s.out_.data());
+    for (int64_t i = 0; i < n; ++i) out[i] = static_cast<double>(s.out_[i]) + damping * v[i];
   });
 }
 
-srl_status PolicyServer::OptimizerStep(void* ctx, const double* grad, srl_error* err) {
+template <typename T>
+srl_status PolicyServer<T>::OptimizerStep(void* ctx, const double* grad, srl_error* err) {
   return sdk::Guard(err, [&] {
-    PolicyServer& s = Self(ctx);
-    CheckFinite(grad, s.policy_.num_params(), "grad");
-    s.optimizer_.Step(s.policy_.params().data(), grad, s.learning_rate_);
+    PolicyServer& s = Self<T>(ctx);
+    const int64_t n = s.policy_.num_params();
+    CheckFinite(grad, n, "grad");
+    s.optimizer_.Step(s.policy_.params().data(), Convert(grad, n, s.in_), s.learning_rate_);
   });
 }
 
-srl_status PolicyServer::Permutation(void* ctx, int64_t* out, int64_t count, srl_error* err) {
+template <typename T>
+srl_status PolicyServer<T>::Permutation(void* ctx, int64_t* out, int64_t count, srl_error* err) {
   return sdk::Guard(err, [&] {
     if (count < 0) throw sdk::Error(SRL_ERR_INVALID_ARGUMENT, "negative permutation size");
     std::iota(out, out + count, int64_t{0});
     // Fisher-Yates from the run's algorithm stream
-    Rng& rng = Self(ctx).rng_;
+    Rng& rng = Self<T>(ctx).rng_;
     for (int64_t i = count - 1; i > 0; --i) std::swap(out[i], out[rng.Below(static_cast<uint64_t>(i) + 1)]);
   });
 }
+
+template class PolicyServer<float>;
+template class PolicyServer<double>;
 
 }  // namespace srl::host

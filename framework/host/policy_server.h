@@ -1,5 +1,7 @@
 // The host's implementation of srl_policy_service: the C callbacks an algorithm plugin
-// uses to evaluate, differentiate and step the host's policy on the current batch.
+// uses to evaluate, differentiate and step the host's policy on the current batch. The
+// service speaks double; the policy computes in T (the host's NetScalar, or double in tests
+// of the math) and values are converted at this boundary.
 #ifndef SRL_HOST_POLICY_SERVER_H_
 #define SRL_HOST_POLICY_SERVER_H_
 
@@ -11,20 +13,23 @@
 namespace srl::host {
 
 // The batch the policy is evaluated on: sample i is column i of each matrix.
+template <typename T>
 struct PolicyBatch {
-  const Eigen::MatrixXd* obs = nullptr;          // obs_dim x N, normalized
-  const Eigen::MatrixXd* actions = nullptr;      // action_dim x N
-  const Eigen::MatrixXd* old_outputs = nullptr;  // distribution outputs at sampling time
-  Eigen::VectorXd old_log_std;                   // Gaussian log-std at sampling time
+  using Matrix = typename Policy<T>::Matrix;
+  const Matrix* obs = nullptr;          // obs_dim x N, normalized
+  const Matrix* actions = nullptr;      // action_dim x N
+  const Matrix* old_outputs = nullptr;  // distribution outputs at sampling time
+  typename Policy<T>::Vector old_log_std;  // Gaussian log-std at sampling time
 };
 
+template <typename T>
 class PolicyServer {
  public:
-  PolicyServer(Policy<double>& policy, Adam<double>& optimizer, Rng& rng)
+  PolicyServer(Policy<T>& policy, Adam<T>& optimizer, Rng& rng)
       : policy_(policy), optimizer_(optimizer), rng_(rng) {}
 
   // Points the service at this iteration's batch and learning rate.
-  void Bind(const PolicyBatch& batch, double learning_rate);
+  void Bind(const PolicyBatch<T>& batch, double learning_rate);
 
   // The C table; valid while this object lives. Calls evaluate at the current theta.
   srl_policy_service service();
@@ -48,14 +53,17 @@ class PolicyServer {
   // Copies the selected columns into the gather buffers; throws on bad indices.
   void Gather(const int64_t* indices, int64_t count);
 
-  Policy<double>& policy_;
-  Adam<double>& optimizer_;
+  Policy<T>& policy_;
+  Adam<T>& optimizer_;
   Rng& rng_;
-  PolicyBatch batch_;
+  PolicyBatch<T> batch_;
   double learning_rate_ = 0.0;
-  Eigen::MatrixXd obs_, actions_, old_outputs_;
-  AlignedVector<double> in_, out_;  // aligned copies of the caller's vectors
+  typename Policy<T>::Matrix obs_, actions_, old_outputs_;
+  AlignedVector<T> in_, out_, logp_, kl_, entropy_;  // the caller's vectors, in T and aligned
 };
+
+extern template class PolicyServer<float>;
+extern template class PolicyServer<double>;
 
 }  // namespace srl::host
 

@@ -29,7 +29,7 @@ Sampler::Sampler(const ComponentRef& env, const nlohmann::json& env_config, cons
   results_.resize(v);
 }
 
-void Sampler::Collect(Policy<double>& policy, RunningNormalizer& normalizer, Rollout& out) {
+void Sampler::Collect(Policy<NetScalar>& policy, RunningNormalizer& normalizer, Rollout& out) {
   const srl_env_spec& s = spec();
   const int v = config_.num_envs;
   const int64_t steps = config_.steps_per_iteration / v;
@@ -46,7 +46,7 @@ void Sampler::Collect(Policy<double>& policy, RunningNormalizer& normalizer, Rol
   out.bootstrap_steps.clear();
   out.episodes.clear();
   out.partial.clear();
-  std::vector<Eigen::VectorXd> bootstrap;
+  std::vector<NetVector> bootstrap;
   std::vector<EpisodeRecord> running(v);
   std::vector<double> cost_discount(v, 1.0);
 
@@ -59,14 +59,16 @@ void Sampler::Collect(Policy<double>& policy, RunningNormalizer& normalizer, Rol
   };
 
   for (int i = 0; i < v; ++i) envs_[i]->Reset(reset_rngs_[i].NextU64(), {raw_obs_.col(i).data(), size_t(s.obs_dim)});
-  Eigen::MatrixXd current(s.obs_dim, v), actions, outputs;
-  Eigen::VectorXd logp;
+  Eigen::MatrixXd normalized(s.obs_dim, v);
+  NetMatrix current(s.obs_dim, v), actions, outputs;
+  NetVector logp;
   for (int64_t t = 0; t < steps; ++t) {
     // normalize what the policy acts on, folding it into the running statistics first
     for (int i = 0; i < v; ++i) {
       if (config_.normalize_obs) normalizer.Update({raw_obs_.col(i).data(), size_t(s.obs_dim)});
-      normalize(raw_obs_.col(i).data(), current.col(i).data());
+      normalize(raw_obs_.col(i).data(), normalized.col(i).data());
     }
+    current = normalized.cast<NetScalar>();
     policy.Sample(current, action_rngs_, actions, logp, outputs);
     if (t == 0) out.outputs.resize(outputs.rows(), n);
     for (int i = 0; i < v; ++i) {
@@ -76,7 +78,8 @@ void Sampler::Collect(Policy<double>& policy, RunningNormalizer& normalizer, Rol
       out.outputs.col(k) = outputs.col(i);
       out.logp[k] = logp[i];
       for (int d = 0; d < s.action_dim; ++d) {
-        env_actions_(d, i) = box ? std::clamp(actions(d, i), s.action_low[d], s.action_high[d]) : actions(d, i);
+        const double a = actions(d, i);
+        env_actions_(d, i) = box ? std::clamp(a, s.action_low[d], s.action_high[d]) : a;
       }
       results_[i] = srl_step_result{next_obs_.col(i).data(), metrics_.col(i).data(), 0.0, 0.0, 0, 0};
     }
@@ -104,8 +107,9 @@ void Sampler::Collect(Policy<double>& policy, RunningNormalizer& normalizer, Rol
         // a time limit or the batch's end: bootstrap from V(s_T)
         out.ends[k] = StepEnd::kTruncated;
         out.bootstrap_steps.push_back(k);
-        bootstrap.emplace_back(s.obs_dim);
-        normalize(next_obs_.col(i).data(), bootstrap.back().data());
+        Eigen::VectorXd last(s.obs_dim);
+        normalize(next_obs_.col(i).data(), last.data());
+        bootstrap.push_back(last.cast<NetScalar>());
       }
       if (ended) {
         out.episodes.push_back(ep);

@@ -12,6 +12,7 @@
 #include "framework/core/normalizer.h"
 #include "framework/core/policy.h"
 #include "host_config.h"
+#include "network_precision.h"
 #include "thread_pool.h"
 
 namespace srl::host {
@@ -26,13 +27,13 @@ struct EpisodeRecord {
 
 // A batch, sample index i = env * (N / V) + t, so each instance's steps are contiguous.
 struct Rollout {
-  Eigen::MatrixXd obs;      // obs_dim x N, normalized as the policy saw them
-  Eigen::MatrixXd actions;  // action_dim x N, as sampled (before clipping to bounds)
-  Eigen::MatrixXd outputs;  // distribution outputs at sampling time
-  Eigen::VectorXd log_std;  // Gaussian log-std at sampling time
+  NetMatrix obs;      // obs_dim x N, normalized as the policy saw them
+  NetMatrix actions;  // action_dim x N, as sampled (before clipping to bounds)
+  NetMatrix outputs;  // distribution outputs at sampling time
+  NetVector log_std;  // Gaussian log-std at sampling time
   std::vector<double> logp, rewards, costs;
   std::vector<StepEnd> ends;
-  Eigen::MatrixXd bootstrap_obs;        // normalized s_T of each kTruncated step, in order
+  NetMatrix bootstrap_obs;              // normalized s_T of each kTruncated step, in order
   std::vector<int64_t> bootstrap_steps;  // the sample each column of bootstrap_obs belongs to
   std::vector<EpisodeRecord> episodes;   // episodes that ended inside the batch
   std::vector<EpisodeRecord> partial;    // episodes cut by the batch's end
@@ -45,7 +46,7 @@ class Sampler {
   const srl_env_spec& spec() const { return envs_.front()->spec(); }
 
   // Runs the policy for one batch, updating `normalizer` with every observation acted on.
-  void Collect(Policy<double>& policy, RunningNormalizer& normalizer, Rollout& out);
+  void Collect(Policy<NetScalar>& policy, RunningNormalizer& normalizer, Rollout& out);
 
   // Per-instance random streams (episode seeds, action noise), for checkpoints.
   std::vector<Rng>& reset_rngs() { return reset_rngs_; }

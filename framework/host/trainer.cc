@@ -74,7 +74,7 @@ void GetAdam(ByteReader& r, Adam<T>& adam) {
 
 template <typename Vector>
 void GetInto(ByteReader& r, Vector& target) {
-  const auto values = r.GetVector<double>();
+  const auto values = r.GetVector<typename Vector::value_type>();
   if (values.size() != target.size()) throw Error("checkpoint does not match this run's network sizes");
   target.assign(values.begin(), values.end());
 }
@@ -90,7 +90,7 @@ Trainer::Trainer(const RunSetup& setup, RunPaths paths)
       policy_(KindOf(sampler_.spec()), sampler_.spec().obs_dim,
               KindOf(sampler_.spec()) == ActionKind::kGaussian ? sampler_.spec().action_dim
                                                                : sampler_.spec().num_actions,
-              config_.hidden_sizes, config_.init_log_std),
+              config_.hidden_sizes, static_cast<NetScalar>(config_.init_log_std)),
       policy_optimizer_(policy_.num_params()),
       critic_(CriticSizes(sampler_.spec(), config_)),
       value_params_(critic_.num_params()),
@@ -104,9 +104,9 @@ Trainer::Trainer(const RunSetup& setup, RunPaths paths)
   Rng policy_init = Rng::Stream(config_.seed, "policy_init");
   policy_.Initialize(policy_init);
   Rng value_init = Rng::Stream(config_.seed, "value_init");
-  critic_.Initialize(value_init, 0.1, value_params_.data());
+  critic_.Initialize(value_init, NetScalar(0.1), value_params_.data());
   Rng cost_init = Rng::Stream(config_.seed, "cost_value_init");
-  critic_.Initialize(cost_init, 0.1, cost_value_params_.data());
+  critic_.Initialize(cost_init, NetScalar(0.1), cost_value_params_.data());
 }
 
 nlohmann::ordered_json Trainer::ConfigDocument() const {
@@ -150,13 +150,13 @@ double Trainer::Elapsed() const {
          std::chrono::duration<double>(std::chrono::steady_clock::now() - session_start_).count();
 }
 
-void Trainer::Advantages(const AlignedVector<double>& params, const std::vector<double>& signal,
+void Trainer::Advantages(const AlignedVector<NetScalar>& params, const std::vector<double>& signal,
                          double gamma, std::vector<double>& advantages, std::vector<double>& targets) {
   const int64_t n = config_.steps_per_iteration;
-  const Eigen::MatrixXd values = critic_.Forward(params.data(), rollout_.obs, critic_ws_);
+  const Eigen::MatrixXd values = critic_.Forward(params.data(), rollout_.obs, critic_ws_).cast<double>();
   std::vector<double> bootstrap(n, 0.0);
   if (rollout_.bootstrap_obs.cols() > 0) {
-    const Eigen::MatrixXd tail = critic_.Forward(params.data(), rollout_.bootstrap_obs, critic_ws_);
+    const Eigen::MatrixXd tail = critic_.Forward(params.data(), rollout_.bootstrap_obs, critic_ws_).cast<double>();
     for (size_t j = 0; j < rollout_.bootstrap_steps.size(); ++j) bootstrap[rollout_.bootstrap_steps[j]] = tail(0, j);
   }
   advantages.assign(n, 0.0);
@@ -170,13 +170,14 @@ void Trainer::Advantages(const AlignedVector<double>& params, const std::vector<
   }
 }
 
-double Trainer::FitCritic(AlignedVector<double>& params, Adam<double>& optimizer,
+double Trainer::FitCritic(AlignedVector<NetScalar>& params, Adam<NetScalar>& optimizer,
                           const std::vector<double>& targets, double lr) {
   const int64_t n = config_.steps_per_iteration;
   const int64_t mb = config_.critic_minibatch_size;
+  const auto l2 = static_cast<NetScalar>(config_.critic_l2);
   std::vector<int64_t> order(n);
-  AlignedVector<double> grad(params.size());
-  Eigen::MatrixXd x, dout;
+  AlignedVector<NetScalar> grad(params.size());
+  NetMatrix x, dout;
   for (int epoch = 0; epoch < config_.critic_epochs; ++epoch) {
     std::iota(order.begin(), order.end(), int64_t{0});
     for (int64_t i = n - 1; i > 0; --i) std::swap(order[i], order[critic_rng_.Below(i + 1)]);
@@ -184,16 +185,18 @@ double Trainer::FitCritic(AlignedVector<double>& params, Adam<double>& optimizer
       const int64_t m = std::min(mb, n - start);
       const Eigen::Map<const Eigen::Matrix<int64_t, Eigen::Dynamic, 1>> idx(order.data() + start, m);
       x = rollout_.obs(Eigen::all, idx);
-      const Eigen::MatrixXd& v = critic_.Forward(params.data(), x, critic_ws_);
+      const NetMatrix& v = critic_.Forward(params.data(), x, critic_ws_);
       dout.resize(1, m);
-      for (int64_t j = 0; j < m; ++j) dout(0, j) = 2.0 * (v(0, j) - targets[idx[j]]) / static_cast<double>(m);
+      for (int64_t j = 0; j < m; ++j) {
+        dout(0, j) = static_cast<NetScalar>(2.0 * (v(0, j) - targets[idx[j]]) / static_cast<double>(m));
+      }
       // loss = mean (V - target)^2 + l2 * |params|^2
-      for (size_t p = 0; p < params.size(); ++p) grad[p] = 2.0 * config_.critic_l2 * params[p];
+      for (size_t p = 0; p < params.size(); ++p) grad[p] = 2 * l2 * params[p];
       critic_.Backward(params.data(), dout, critic_ws_, grad.data());
       optimizer.Step(params.data(), grad.data(), lr);
     }
   }
-  const Eigen::MatrixXd& v = critic_.Forward(params.data(), rollout_.obs, critic_ws_);
+  const NetMatrix& v = critic_.Forward(params.data(), rollout_.obs, critic_ws_);
   double mse = 0.0;
   for (int64_t j = 0; j < n; ++j) mse += (v(0, j) - targets[j]) * (v(0, j) - targets[j]) / static_cast<double>(n);
   return mse;
@@ -231,7 +234,7 @@ void Trainer::Iterate() {
   const double cost_value_loss =
       FitCritic(cost_value_params_, cost_value_optimizer_, cost_returns, config_.critic_lr * lr_scale);
 
-  server_.Bind(PolicyBatch{&rollout_.obs, &rollout_.actions, &rollout_.outputs, rollout_.log_std},
+  server_.Bind(PolicyBatch<NetScalar>{&rollout_.obs, &rollout_.actions, &rollout_.outputs, rollout_.log_std},
                config_.policy_lr * lr_scale);
   const srl_batch batch{sizeof(srl_batch),
                         config_.steps_per_iteration,

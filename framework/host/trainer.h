@@ -59,10 +59,10 @@ class Trainer {
  private:
   void Iterate();
   // Fits one critic to `targets` on the batch; returns its final mean squared error.
-  double FitCritic(AlignedVector<double>& params, Adam<double>& optimizer,
+  double FitCritic(AlignedVector<NetScalar>& params, Adam<NetScalar>& optimizer,
                    const std::vector<double>& targets, double lr);
   // Reward or cost advantages and targets over the batch's per-instance segments.
-  void Advantages(const AlignedVector<double>& params, const std::vector<double>& signal, double gamma,
+  void Advantages(const AlignedVector<NetScalar>& params, const std::vector<double>& signal, double gamma,
                   std::vector<double>& advantages, std::vector<double>& targets);
   std::string SaveCheckpoint() const;
   void LoadCheckpoint(const std::string& payload);
@@ -74,15 +74,15 @@ class Trainer {
   HostConfig config_;
   Sampler sampler_;
   AlgoInstance algo_;
-  Policy<double> policy_;
-  Adam<double> policy_optimizer_;
-  Mlp<double> critic_;
-  AlignedVector<double> value_params_, cost_value_params_;
-  Adam<double> value_optimizer_, cost_value_optimizer_;
-  Mlp<double>::Workspace critic_ws_;
+  Policy<NetScalar> policy_;
+  Adam<NetScalar> policy_optimizer_;
+  Mlp<NetScalar> critic_;
+  AlignedVector<NetScalar> value_params_, cost_value_params_;
+  Adam<NetScalar> value_optimizer_, cost_value_optimizer_;
+  Mlp<NetScalar>::Workspace critic_ws_;
   RunningNormalizer normalizer_;
   Rng algo_rng_, critic_rng_;
-  PolicyServer server_;
+  PolicyServer<NetScalar> server_;
   std::unique_ptr<RunLock> lock_;  // held from Start or Resume on
   std::unique_ptr<ProgressLog> log_;
   Rollout rollout_;

@@ -25,7 +25,7 @@ class PolicyFixture {
     Eigen::VectorXd logp;
     policy_.Sample(obs_, rngs, actions_, logp, outputs_);
     old_logp_.assign(logp.data(), logp.data() + batch);
-    server_.Bind(host::PolicyBatch{&obs_, &actions_, &outputs_, policy_.log_std()}, 0.01);
+    server_.Bind(host::PolicyBatch<double>{&obs_, &actions_, &outputs_, policy_.log_std()}, 0.01);
     Rng noise(4);
     for (double& t : policy_.params()) t += drift * noise.Normal();
     table_ = server_.service();
@@ -39,7 +39,7 @@ class PolicyFixture {
   Policy<double> policy_;
   Adam<double> optimizer_;
   Rng rng_;
-  host::PolicyServer server_;
+  host::PolicyServer<double> server_;
   Eigen::MatrixXd obs_, actions_, outputs_;
   std::vector<double> old_logp_;
   srl_policy_service table_;

@@ -22,14 +22,14 @@ class PolicyServerTest : public ::testing::Test {
     for (int i = 0; i < 10; ++i) rngs.emplace_back(100 + i);
     Eigen::VectorXd logp;
     policy_.Sample(obs_, rngs, actions_, logp, outputs_);
-    server_.Bind(PolicyBatch{&obs_, &actions_, &outputs_, policy_.log_std()}, 0.01);
+    server_.Bind(PolicyBatch<double>{&obs_, &actions_, &outputs_, policy_.log_std()}, 0.01);
     s_ = server_.service();
   }
 
   Policy<double> policy_;
   Adam<double> optimizer_;
   Rng rng_;
-  PolicyServer server_;
+  PolicyServer<double> server_;
   Eigen::MatrixXd obs_, actions_, outputs_;
   srl_policy_service s_;
   char message_[256] = {0};
