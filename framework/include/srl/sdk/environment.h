@@ -108,9 +108,14 @@ struct EnvAdapter {
       const EnvSpec& spec = env->spec();
       if (env->episode_steps() < 0) throw Error(SRL_ERR_STATE, "step() called before reset()");
       CheckAction(spec, action, action_len);
-      const Transition t =
-          env->Step(std::span<const double>(action, action_len), std::span<double>(out->obs, spec.obs_dim),
-                    std::span<double>(out->metrics, spec.metric_names.size()));
+      Transition t;
+      try {
+        t = env->Step(std::span<const double>(action, action_len), std::span<double>(out->obs, spec.obs_dim),
+                      std::span<double>(out->metrics, spec.metric_names.size()));
+      } catch (...) {
+        env->set_episode_steps(-1);  // a failed step ends the episode: reset before stepping again
+        throw;
+      }
       env->set_episode_steps(env->episode_steps() + 1);
       out->reward = t.reward;
       out->cost = t.cost;
