@@ -11,6 +11,9 @@
 -->
 <mujoco model="ant">
   <compiler angle="degree" coordinate="local" inertiafromgeom="true"/>
+  <!-- MuJoCo 2.2 clears the whole stack on every mj_resetData: 1.6 MB (random control uses
+       under 14 kB) keeps a reset at microseconds instead of ~0.1 ms for the 10 MB default -->
+  <size nstack="200000"/>
   <option integrator="RK4" timestep="0.01"/>
 
   <default>

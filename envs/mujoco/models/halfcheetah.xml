@@ -11,6 +11,9 @@
 -->
 <mujoco model="halfcheetah">
   <compiler angle="radian" coordinate="local" inertiafromgeom="true" settotalmass="14"/>
+  <!-- MuJoCo 2.2 clears the whole stack on every mj_resetData: 0.8 MB (random control uses
+       about 5 kB at most) keeps a reset at microseconds instead of ~0.1 ms for the 10 MB default -->
+  <size nstack="100000"/>
   <option gravity="0 0 -9.81" timestep="0.01"/>
 
   <default>

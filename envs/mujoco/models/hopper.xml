@@ -3,6 +3,9 @@
      shared/reference/environments.md; global coordinates, angles in degrees. -->
 <mujoco model="hopper">
   <compiler angle="degree" coordinate="global" inertiafromgeom="true"/>
+  <!-- MuJoCo 2.2 clears the whole stack on every mj_resetData: 0.8 MB (random control uses
+       about 5 kB at most) keeps a reset at microseconds instead of ~0.1 ms for the 10 MB default -->
+  <size nstack="100000"/>
   <option integrator="RK4" timestep="0.002"/>
   <default>
     <joint armature="1" damping="1" limited="true"/>

@@ -12,6 +12,9 @@
 -->
 <mujoco model="swimmer">
   <compiler angle="degree" coordinate="local" inertiafromgeom="true"/>
+  <!-- MuJoCo 2.2 clears the whole stack on every mj_resetData: 0.8 MB (random control uses
+       about 5 kB at most) keeps a reset at microseconds instead of ~0.1 ms for the 10 MB default -->
+  <size nstack="100000"/>
   <option collision="predefined" density="4000" integrator="RK4" timestep="0.01"
           viscosity="0.1"/>
 
