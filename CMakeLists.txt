@@ -16,6 +16,8 @@ option(SRL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SRL_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
 
 add_compile_options(-Wall -Wextra)
+# sqrt without errno lets loops such as Adam's vectorize; results are unchanged (IEEE sqrt)
+add_compile_options(-fno-math-errno)
 if(SRL_NATIVE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   add_compile_options($<$<CONFIG:Release>:-march=native>)
   # GCC 12 reports false uninitialized-use warnings inside its own AVX-512 intrinsics

@@ -48,6 +48,7 @@ typename Policy<T>::Vector Policy<T>::log_std() const {
 template <typename T>
 void Policy<T>::Sample(const Eigen::Ref<const Matrix>& obs, std::span<Rng> rngs, Matrix& actions,
                        Vector& logp, Matrix& outputs) {
+  cache_valid_ = false;  // one sampling step is too small to be worth caching
   outputs = net_.Forward(theta_.data(), obs, ws_);
   const Eigen::Index batch = obs.cols();
   actions.resize(action_dim(), batch);
@@ -87,7 +88,7 @@ template <typename T>
 void Policy<T>::Evaluate(const Eigen::Ref<const Matrix>& obs, const Eigen::Ref<const Matrix>& actions,
                          const Eigen::Ref<const Matrix>& old_outputs, const Vector& old_log_std,
                          T* logp, T* kl, T* entropy) {
-  const Matrix& out = net_.Forward(theta_.data(), obs, ws_);
+  const Matrix& out = CachedForward(obs);
   const Eigen::Index batch = obs.cols();
   if (kind_ == ActionKind::kGaussian) {
     const Vector ls = log_std();
@@ -122,7 +123,7 @@ void Policy<T>::Backward(const Eigen::Ref<const Matrix>& obs, const Eigen::Ref<c
                          const Eigen::Ref<const Matrix>& old_outputs, const Vector& old_log_std,
                          const T* dlogp, const T* dkl, T* grad) {
   std::fill(grad, grad + num_params(), T(0));
-  const Matrix& out = net_.Forward(theta_.data(), obs, ws_);
+  const Matrix& out = CachedForward(obs);
   const Eigen::Index batch = obs.cols();
   dout_.setZero(out.rows(), batch);
   if (kind_ == ActionKind::kGaussian) {
@@ -164,7 +165,7 @@ void Policy<T>::Backward(const Eigen::Ref<const Matrix>& obs, const Eigen::Ref<c
 template <typename T>
 void Policy<T>::FisherVectorProduct(const Eigen::Ref<const Matrix>& obs, const T* v, T* out) {
   std::fill(out, out + num_params(), T(0));
-  const Matrix& outputs = net_.Forward(theta_.data(), obs, ws_);
+  const Matrix& outputs = CachedForward(obs);
   const Eigen::Index batch = obs.cols();
   const T inv_batch = T(1) / static_cast<T>(batch);
   net_.Jvp(theta_.data(), v, ws_, tangent_);
@@ -183,6 +184,19 @@ void Policy<T>::FisherVectorProduct(const Eigen::Ref<const Matrix>& obs, const T
     }
   }
   net_.Backward(theta_.data(), dout_, ws_, out);
+}
+
+template <typename T>
+const typename Policy<T>::Matrix& Policy<T>::CachedForward(const Eigen::Ref<const Matrix>& obs) {
+  const auto net_params = static_cast<size_t>(net_.num_params());
+  const bool hit = cache_valid_ && cached_obs_.rows() == obs.rows() && cached_obs_.cols() == obs.cols() &&
+                   cached_obs_ == obs && std::equal(theta_.begin(), theta_.begin() + net_params, cached_theta_.begin());
+  if (hit) return ws_.activations.back();
+  const Matrix& out = net_.Forward(theta_.data(), obs, ws_);
+  cached_obs_ = obs;
+  cached_theta_.assign(theta_.begin(), theta_.begin() + net_params);
+  cache_valid_ = true;
+  return out;
 }
 
 template class Policy<float>;

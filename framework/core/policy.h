@@ -66,12 +66,20 @@ class Policy {
   void FisherVectorProduct(const Eigen::Ref<const Matrix>& obs, const T* v, T* out);
 
  private:
+  // The network's outputs on `obs` at the current theta, through a one-entry cache: a
+  // Backward or Fisher-vector product on the samples just evaluated, at the same theta,
+  // reuses the activations instead of running the network again.
+  const Matrix& CachedForward(const Eigen::Ref<const Matrix>& obs);
+
   ActionKind kind_;
   Mlp<T> net_;
   T init_log_std_;
   AlignedVector<T> theta_;  // network parameters, then log-std (Gaussian)
   typename Mlp<T>::Workspace ws_;
   Matrix dout_, tangent_;
+  bool cache_valid_ = false;  // ws_ holds the network's pass on cached_obs_ at cached_theta_
+  Matrix cached_obs_;
+  AlignedVector<T> cached_theta_;
 };
 
 extern template class Policy<float>;
