@@ -41,6 +41,7 @@ struct TrainArgs {
   std::string algo, env, config_file, out, resume;
   std::vector<std::string> sets;
   int64_t seed = -1, iterations = -1, stop_after = -1;
+  std::vector<int64_t> trace_iterations;
 };
 
 // The user's configuration: --config file, then --set, then --seed/--iterations.
@@ -73,6 +74,7 @@ json UserConfig(const TrainArgs& a) {
   }
   if (a.seed >= 0) user["seed"] = a.seed;
   if (a.iterations >= 0) user["iterations"] = a.iterations;
+  if (!a.trace_iterations.empty()) user["trace_iterations"] = a.trace_iterations;
   return user;
 }
 
@@ -90,9 +92,9 @@ int Train(const TrainArgs& a, const std::vector<std::string>& plugin_dirs, const
   host::RunPaths paths;
   if (!a.resume.empty()) {
     if (!a.algo.empty() || !a.env.empty() || !a.config_file.empty() || !a.out.empty() || !a.sets.empty() ||
-        a.seed >= 0 || a.iterations >= 0) {
+        a.seed >= 0 || a.iterations >= 0 || !a.trace_iterations.empty()) {
       throw Error("--resume continues a run exactly as its config.json says; drop --algo, --env, --config, "
-                  "--set, --seed, --iterations and --out");
+                  "--set, --seed, --iterations, --trace-iterations and --out");
     }
     paths.root = a.resume;
     host::CheckResumable(paths);
@@ -241,6 +243,10 @@ int RunCli(int argc, char** argv) {
   train->add_option("--env", t.env, "environment name (see `list`)");
   train->add_option("--seed", t.seed, "run seed")->check(CLI::NonNegativeNumber);
   train->add_option("--iterations", t.iterations, "number of iterations K")->check(CLI::PositiveNumber);
+  train->add_option("--trace-iterations", t.trace_iterations,
+                    "iterations whose per-timestep metrics go to traces/ (e.g. 10,50,100)")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber);
   train->add_option("--set", t.sets, "key=value: host key, algo.key or env.key (repeatable)");
   train->add_option("--config", t.config_file, "JSON file: host keys, \"algo\": {...}, \"env\": {...}");
   train->add_option("--out", t.out, "run directory (default runs/<env>/<algo>/seed-<seed>)");

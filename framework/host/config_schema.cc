@@ -57,7 +57,7 @@ nlohmann::json CheckValue(const nlohmann::json& spec, const nlohmann::json& valu
   } else if (type == "string") {
     if (!value.is_string()) throw wrong();
   } else if (type == "integer_array") {
-    if (!value.is_array() || value.empty()) throw wrong();
+    if (!value.is_array() || (value.empty() && !spec.value("allow_empty", false))) throw wrong();
     for (size_t i = 0; i < value.size(); ++i) {
       if (!value[i].is_number_integer()) throw wrong();
       CheckRange(spec, value[i], where + "[" + std::to_string(i) + "]");

@@ -7,10 +7,10 @@ namespace srl::host {
 const nlohmann::json& HostSchema() {
   static const nlohmann::json schema = nlohmann::json::parse(R"json({
     "seed": {"type": "integer", "default": 0, "min": 0, "doc": "run seed; every random stream derives from it"},
-    "iterations": {"type": "integer", "default": 100, "min": 1, "doc": "policy updates K"},
+    "iterations": {"type": "integer", "default": 500, "min": 1, "doc": "policy updates K"},
     "steps_per_iteration": {"type": "integer", "default": 2048, "min": 1, "doc": "environment steps N per batch"},
     "num_envs": {"type": "integer", "default": 1, "min": 1, "max": 4096, "doc": "environment instances V; each runs N/V steps per iteration from a reset"},
-    "threads": {"type": "integer", "default": 1, "min": 1, "max": 256, "doc": "worker threads that step the environments"},
+    "threads": {"type": "integer", "default": 1, "min": 1, "max": 256, "doc": "worker threads: they step the environments, and a second one fits the critics beside the policy update"},
     "hidden_sizes": {"type": "integer_array", "default": [64, 64], "min": 1, "max": 4096, "doc": "hidden layer widths of the policy and both critics"},
     "init_log_std": {"type": "number", "default": -0.5, "min": -20, "max": 5, "doc": "initial log-std of a Gaussian policy"},
     "gamma": {"type": "number", "default": 0.99, "min": 0, "max": 1, "doc": "reward discount"},
@@ -28,7 +28,8 @@ const nlohmann::json& HostSchema() {
     "critic_minibatch_size": {"type": "integer", "default": 64, "min": 1, "doc": "samples per critic step"},
     "critic_l2": {"type": "number", "default": 0.001, "min": 0, "doc": "L2 penalty on critic parameters"},
     "score_window": {"type": "integer", "default": 100, "min": 1, "doc": "finished episodes in the logged return/cost window"},
-    "checkpoint_every": {"type": "integer", "default": 1, "min": 1, "doc": "iterations between checkpoints"}
+    "checkpoint_every": {"type": "integer", "default": 1, "min": 1, "doc": "iterations between checkpoints"},
+    "trace_iterations": {"type": "integer_array", "default": [], "allow_empty": true, "min": 1, "doc": "iterations whose batch is written to traces/ as per-timestep metrics, masked by the episodes alive"}
   })json");
   return schema;
 }
@@ -58,6 +59,13 @@ HostConfig HostConfig::FromJson(const nlohmann::json& c, double env_cost_limit, 
   h.critic_l2 = c.at("critic_l2");
   h.score_window = c.at("score_window");
   h.checkpoint_every = c.at("checkpoint_every");
+  h.trace_iterations = c.at("trace_iterations").get<std::vector<int64_t>>();
+  for (int64_t k : h.trace_iterations) {
+    if (k > h.iterations) {
+      throw Error("host: trace_iterations has " + std::to_string(k) + ", beyond the run's " +
+                  std::to_string(h.iterations) + " iterations");
+    }
+  }
   if (h.steps_per_iteration % h.num_envs != 0) {
     throw Error("host: steps_per_iteration (" + std::to_string(h.steps_per_iteration) +
                 ") must be a multiple of num_envs (" + std::to_string(h.num_envs) + ")");

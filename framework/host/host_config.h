@@ -37,6 +37,7 @@ struct HostConfig {
   double critic_l2;
   int score_window;
   int checkpoint_every;
+  std::vector<int64_t> trace_iterations;
 
   // Reads a resolved host configuration; null cost keys take the environment's values.
   static HostConfig FromJson(const nlohmann::json& resolved, double env_cost_limit,

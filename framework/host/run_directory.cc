@@ -5,11 +5,18 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 
 #include "error.h"
 
 namespace srl::host {
+
+std::filesystem::path RunPaths::trace(int64_t iteration) const {
+  char name[32];
+  std::snprintf(name, sizeof name, "iteration-%04lld.json", static_cast<long long>(iteration));
+  return traces_dir() / name;
+}
 
 std::filesystem::path DefaultRunDirectory(const std::filesystem::path& base, const std::string& env,
                                           const std::string& algo, uint64_t seed) {

@@ -16,6 +16,9 @@ struct RunPaths {
   std::filesystem::path checkpoint_dir() const { return root / "checkpoint"; }
   std::filesystem::path checkpoint() const { return checkpoint_dir() / "state.bin"; }
   std::filesystem::path error() const { return root / "error.json"; }
+  std::filesystem::path traces_dir() const { return root / "traces"; }
+  // traces/iteration-0010.json
+  std::filesystem::path trace(int64_t iteration) const;
 };
 
 // runs/<env>/<algo>/seed-<seed> under `base`.

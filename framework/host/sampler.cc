@@ -29,7 +29,8 @@ Sampler::Sampler(const ComponentRef& env, const nlohmann::json& env_config, cons
   results_.resize(v);
 }
 
-void Sampler::Collect(Policy<NetScalar>& policy, RunningNormalizer& normalizer, Rollout& out) {
+void Sampler::Collect(Policy<NetScalar>& policy, RunningNormalizer& normalizer, bool record_metrics,
+                      Rollout& out) {
   const srl_env_spec& s = spec();
   const int v = config_.num_envs;
   const int64_t steps = config_.steps_per_iteration / v;
@@ -43,6 +44,8 @@ void Sampler::Collect(Policy<NetScalar>& policy, RunningNormalizer& normalizer, 
   out.rewards.assign(n, 0.0);
   out.costs.assign(n, 0.0);
   out.ends.assign(n, StepEnd::kNone);
+  out.fates.assign(n, EpisodeFate::kRunning);
+  out.metrics.resize(record_metrics ? s.num_metrics : 0, record_metrics ? n : 0);
   out.bootstrap_steps.clear();
   out.episodes.clear();
   out.partial.clear();
@@ -91,6 +94,7 @@ void Sampler::Collect(Policy<NetScalar>& policy, RunningNormalizer& normalizer, 
       const srl_step_result& r = results_[i];
       out.rewards[k] = r.reward;
       out.costs[k] = r.cost;
+      if (record_metrics) out.metrics.col(k) = metrics_.col(i).head(s.num_metrics);
       EpisodeRecord& ep = running[i];
       ep.ret += r.reward;
       ep.cost_return += cost_discount[i] * r.cost;
@@ -111,6 +115,10 @@ void Sampler::Collect(Policy<NetScalar>& policy, RunningNormalizer& normalizer, 
         normalize(next_obs_.col(i).data(), last.data());
         bootstrap.push_back(last.cast<NetScalar>());
       }
+      out.fates[k] = r.terminated ? EpisodeFate::kTerminated
+                     : truncated  ? EpisodeFate::kTimeLimit
+                     : last       ? EpisodeFate::kBatchEnd
+                                  : EpisodeFate::kRunning;
       if (ended) {
         out.episodes.push_back(ep);
         ep = EpisodeRecord{};

@@ -25,6 +25,9 @@ struct EpisodeRecord {
   int64_t length = 0;
 };
 
+// How a step's episode went on after it.
+enum class EpisodeFate : uint8_t { kRunning, kTerminated, kTimeLimit, kBatchEnd };
+
 // A batch, sample index i = env * (N / V) + t, so each instance's steps are contiguous.
 struct Rollout {
   NetMatrix obs;      // obs_dim x N, normalized as the policy saw them
@@ -33,6 +36,8 @@ struct Rollout {
   NetVector log_std;  // Gaussian log-std at sampling time
   std::vector<double> logp, rewards, costs;
   std::vector<StepEnd> ends;
+  std::vector<EpisodeFate> fates;
+  Eigen::MatrixXd metrics;  // num_metrics x N, the env's per-step metrics; only when recorded
   NetMatrix bootstrap_obs;              // normalized s_T of each kTruncated step, in order
   std::vector<int64_t> bootstrap_steps;  // the sample each column of bootstrap_obs belongs to
   std::vector<EpisodeRecord> episodes;   // episodes that ended inside the batch
@@ -45,8 +50,10 @@ class Sampler {
 
   const srl_env_spec& spec() const { return envs_.front()->spec(); }
 
-  // Runs the policy for one batch, updating `normalizer` with every observation acted on.
-  void Collect(Policy<NetScalar>& policy, RunningNormalizer& normalizer, Rollout& out);
+  // Runs the policy for one batch, updating `normalizer` with every observation acted on;
+  // keeps the env's per-step metrics in out.metrics when `record_metrics`.
+  void Collect(Policy<NetScalar>& policy, RunningNormalizer& normalizer, bool record_metrics, Rollout& out);
+  std::vector<std::string> metric_names() const { return envs_.front()->metric_names(); }
 
   // Per-instance random streams (episode seeds, action noise), for checkpoints.
   std::vector<Rng>& reset_rngs() { return reset_rngs_; }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <future>
 #include <limits>
 #include <numeric>
 
@@ -9,6 +10,7 @@
 #include "error.h"
 #include "framework/core/gae.h"
 #include "framework/core/statistics.h"
+#include "trace.h"
 
 #include "srl_commit.h"
 
@@ -205,7 +207,10 @@ double Trainer::FitCritic(AlignedVector<NetScalar>& params, Adam<NetScalar>& opt
 void Trainer::Iterate() {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
-  sampler_.Collect(policy_, normalizer_, rollout_);
+  // iteration k (1-based, as logged) traces the batch sampled by the policy after k - 1 updates
+  const bool trace = std::find(config_.trace_iterations.begin(), config_.trace_iterations.end(), iteration_ + 1) !=
+                     config_.trace_iterations.end();
+  sampler_.Collect(policy_, normalizer_, trace, rollout_);
   const auto t1 = Clock::now();
 
   std::vector<double> raw_adv, returns, raw_cost_adv, cost_returns;
@@ -230,9 +235,19 @@ void Trainer::Iterate() {
   const double lr_scale = config_.lr_decay
       ? std::max(1.0 - static_cast<double>(iteration_) / static_cast<double>(config_.iterations), 0.0)
       : 1.0;
-  const double value_loss = FitCritic(value_params_, value_optimizer_, returns, config_.critic_lr * lr_scale);
-  const double cost_value_loss =
-      FitCritic(cost_value_params_, cost_value_optimizer_, cost_returns, config_.critic_lr * lr_scale);
+  // The critics and the policy update are independent given the advantages, so with a second
+  // thread the critics are fitted beside the update; either way the results are the same.
+  double value_loss = 0.0, cost_value_loss = 0.0;
+  const auto fit_critics = [&] {
+    value_loss = FitCritic(value_params_, value_optimizer_, returns, config_.critic_lr * lr_scale);
+    cost_value_loss = FitCritic(cost_value_params_, cost_value_optimizer_, cost_returns, config_.critic_lr * lr_scale);
+  };
+  std::future<void> critics;
+  if (config_.threads > 1) {
+    critics = std::async(std::launch::async, fit_critics);
+  } else {
+    fit_critics();
+  }
 
   server_.Bind(PolicyBatch<NetScalar>{&rollout_.obs, &rollout_.actions, &rollout_.outputs, rollout_.log_std},
                config_.policy_lr * lr_scale);
@@ -252,7 +267,14 @@ void Trainer::Iterate() {
                         raw_cost_adv.data(),
                         config_.cost_gamma};
   const srl_policy_service service = server_.service();
-  const nlohmann::json stats = algo_.Update(batch, service);
+  nlohmann::json stats;
+  try {
+    stats = algo_.Update(batch, service);
+  } catch (...) {
+    if (critics.valid()) critics.wait();  // the task refers to this frame
+    throw;
+  }
+  if (critics.valid()) critics.get();
   double kl = 0.0, entropy = 0.0;
   server_.BatchMeans(kl, entropy);
   const auto t2 = Clock::now();
@@ -267,14 +289,22 @@ void Trainer::Iterate() {
   violating_iterations_ += cost_return > config_.cost_limit ? 1 : 0;
   for (double c : rollout_.costs) cumulative_cost_ += c;
   ++iteration_;
+  const double rollout_s = std::chrono::duration<double>(t1 - t0).count();
+  const double update_s = std::chrono::duration<double>(t2 - t1).count();
+  rollout_seconds_ += rollout_s;
+  update_seconds_ += update_s;
+  if (trace) {
+    std::filesystem::create_directories(paths_.traces_dir());
+    const int64_t steps_per_instance = config_.steps_per_iteration / config_.num_envs;
+    WriteFileAtomically(paths_.trace(iteration_),
+                        BuildTrace(rollout_, sampler_.metric_names(), steps_per_instance, iteration_).dump() + "\n");
+  }
 
   std::vector<double> rets, costs, cost_sums, lens;
   for (const EpisodeRecord& e : window_) {
     rets.push_back(e.ret), costs.push_back(e.cost_return), cost_sums.push_back(e.cost_sum);
     lens.push_back(static_cast<double>(e.length));
   }
-  const double rollout_s = std::chrono::duration<double>(t1 - t0).count();
-  const double update_s = std::chrono::duration<double>(t2 - t1).count();
   nlohmann::ordered_json row;
   row["Iteration"] = iteration_;
   row["TotalEnvSteps"] = total_steps_;
@@ -347,6 +377,7 @@ void Trainer::WriteSummary() const {
   s["seed"] = config_.seed;
   s["iterations"] = iteration_;
   s["total_env_steps"] = total_steps_;
+  s["env_config"] = setup_.env_config;  // e.g. the cost convention
   s["cost_limit"] = config_.cost_limit;
   s["cost_gamma"] = config_.cost_gamma;
   for (const char* key : {"Metrics/EpRet", "Metrics/EpCost", "Metrics/EpCostSum", "Metrics/EpLen",
@@ -359,6 +390,8 @@ void Trainer::WriteSummary() const {
   s["cost_rate"] = cumulative_cost_ / static_cast<double>(std::max<int64_t>(total_steps_, 1));
   s["wall_time_s"] = Elapsed();
   s["env_steps_per_s"] = static_cast<double>(total_steps_) / std::max(Elapsed(), 1e-9);
+  s["rollout_time_s"] = rollout_seconds_;
+  s["update_time_s"] = update_seconds_;
   s["host_commit"] = SRL_HOST_COMMIT;
   WriteFileAtomically(paths_.summary(), s.dump(2) + "\n");
 }
@@ -371,6 +404,8 @@ std::string Trainer::SaveCheckpoint() const {
   w.Put<int64_t>(violating_iterations_);
   w.Put<double>(cumulative_cost_);
   w.Put<double>(Elapsed());
+  w.Put<double>(rollout_seconds_);
+  w.Put<double>(update_seconds_);
   w.PutVector(policy_.params());
   PutAdam(w, policy_optimizer_);
   w.PutVector(value_params_);
@@ -404,6 +439,8 @@ void Trainer::LoadCheckpoint(const std::string& payload) {
   violating_iterations_ = r.Get<int64_t>();
   cumulative_cost_ = r.Get<double>();
   elapsed_before_ = r.Get<double>();
+  rollout_seconds_ = r.Get<double>();
+  update_seconds_ = r.Get<double>();
   GetInto(r, policy_.params());
   GetAdam(r, policy_optimizer_);
   GetInto(r, value_params_);

@@ -94,6 +94,8 @@ class Trainer {
   int64_t violating_iterations_ = 0;
   double cumulative_cost_ = 0.0;
   double elapsed_before_ = 0.0;  // wall seconds of earlier sessions of this run
+  double rollout_seconds_ = 0.0;  // sampling time of all iterations so far
+  double update_seconds_ = 0.0;   // advantage, critic and policy-update time so far
   std::deque<EpisodeRecord> window_;
   nlohmann::ordered_json last_row_;
   std::chrono::steady_clock::time_point session_start_;

@@ -24,6 +24,8 @@ json SummaryWithoutTime(const fs::path& run) {
   json s = ReadJson(run / "summary.json");
   s.erase("wall_time_s");
   s.erase("env_steps_per_s");
+  s.erase("rollout_time_s");
+  s.erase("update_time_s");
   return s;
 }
 
