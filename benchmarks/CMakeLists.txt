@@ -14,3 +14,7 @@ add_dependencies(srl_benchmarks srl_classic srl_ppo srl_focops srl_cpo)
 # cost floor of GridNav layouts, for the review's analysis
 add_executable(srl_gridnav_paths gridnav_paths.cc ${PROJECT_SOURCE_DIR}/envs/classic/gridnav.cc)
 target_link_libraries(srl_gridnav_paths PRIVATE srl_sdk)
+
+# the bare mj_step floor of a locomotion run (benchmarks/default_job.sh)
+add_executable(srl_raw_physics raw_physics.cc)
+target_link_libraries(srl_raw_physics PRIVATE srl_mujoco_envs)

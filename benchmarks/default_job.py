@@ -1,0 +1,103 @@
+#!/usr/bin/env python3
+"""The default job against its physics floor.
+
+Runs `safe-rl-bench --algo focops --env hopper_speed` (by default the paper's 500 iterations x
+2048 steps) once with one thread and once with two (the second fits the critics beside the
+policy update; sampling stays one instance, so both runs give identical results), measures
+wall time and peak resident memory of each, then times bare mj_step physics for the same number
+of environment steps (srl_raw_physics) on the same machine, and writes the ratios to
+results/default_job.json.
+
+Usage: python3 benchmarks/default_job.py [--build build] [--iterations 500] [--out FILE]
+"""
+import argparse
+import json
+import os
+import platform
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+
+def run_timed(command):
+    """Runs `command` under GNU time; returns (wall seconds, peak RSS in MiB)."""
+    with tempfile.NamedTemporaryFile("r", suffix=".time") as report:
+        start = time.monotonic()
+        subprocess.run(["/usr/bin/time", "-v", "-o", report.name] + command, check=True,
+                       stdout=subprocess.DEVNULL)
+        wall = time.monotonic() - start
+        text = report.read()
+    peak_kib = int(re.search(r"Maximum resident set size \(kbytes\): (\d+)", text).group(1))
+    return wall, peak_kib / 1024.0
+
+
+def cpu_model():
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--build", default="build")
+    parser.add_argument("--iterations", type=int, default=500)
+    parser.add_argument("--out", default="results/default_job.json")
+    args = parser.parse_args()
+    binary = os.path.join(args.build, "framework", "safe-rl-bench")
+    physics = os.path.join(args.build, "benchmarks", "srl_raw_physics")
+    for tool in (binary, physics):
+        if not os.access(tool, os.X_OK):
+            sys.exit(f"error: {tool} is missing; build first (scripts/build.sh)")
+    if not os.access("/usr/bin/time", os.X_OK):
+        sys.exit("error: /usr/bin/time (Debian package `time`) is needed for peak memory")
+
+    env_steps = args.iterations * 2048
+    scratch = tempfile.mkdtemp(prefix="srl-default-job-")
+    runs = {}
+    try:
+        for threads in (1, 2):
+            run_dir = os.path.join(scratch, f"threads-{threads}")
+            wall, peak = run_timed([binary, "--algo", "focops", "--env", "hopper_speed",
+                                    "--iterations", str(args.iterations), "--set", f"threads={threads}",
+                                    "--out", run_dir])
+            with open(os.path.join(run_dir, "summary.json")) as f:
+                summary = json.load(f)
+            runs[threads] = {"wall_s": wall, "peak_rss_mib": peak,
+                             "rollout_s": summary["rollout_time_s"], "update_s": summary["update_time_s"],
+                             "final_return": summary["final"]["Metrics/EpRet"],
+                             "final_cost": summary["final"]["Metrics/EpCost"]}
+        floor = json.loads(subprocess.run([physics, "hopper", str(env_steps)], check=True,
+                                          capture_output=True, text=True).stdout)
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)
+
+    record = {
+        "command": f"safe-rl-bench --algo focops --env hopper_speed --iterations {args.iterations}",
+        "env_steps": env_steps,
+        "machine": {"cpu": cpu_model(), "cores": os.cpu_count(), "load_before": os.getloadavg()[0]},
+        "raw_physics": floor,
+        "runs": {f"threads={t}": dict(r, ratio_to_physics=r["wall_s"] / floor["physics_s"]) for t, r in runs.items()},
+        "identical_results": runs[1]["final_return"] == runs[2]["final_return"],
+    }
+    os.makedirs(os.path.dirname(args.out) or ".", exist_ok=True)
+    with open(args.out, "w") as f:
+        json.dump(record, f, indent=2)
+        f.write("\n")
+    print(f"raw mj_step physics for {env_steps} env steps: {floor['physics_s']:.1f} s "
+          f"({floor['us_per_mj_step']:.2f} us per mj_step)")
+    for name, r in record["runs"].items():
+        print(f"{name}: wall {r['wall_s']:.1f} s = {r['ratio_to_physics']:.3f} x physics "
+              f"(rollout {r['rollout_s']:.1f} s, update {r['update_s']:.1f} s), peak RSS {r['peak_rss_mib']:.1f} MiB")
+    print(f"wrote {args.out}")
+
+
+if __name__ == "__main__":
+    main()
