@@ -97,6 +97,7 @@ struct EnvAdapter {
   static srl_status Reset(srl_env* handle, uint64_t seed, double* obs, srl_error* err) {
     return Guard(err, [&] {
       auto* env = reinterpret_cast<Environment*>(handle);
+      env->set_episode_steps(-1);  // a reset that throws leaves no episode to step
       env->Reset(seed, std::span<double>(obs, env->spec().obs_dim));
       env->set_episode_steps(0);
     });
