@@ -14,10 +14,12 @@
 #include "framework/host/config_schema.h"
 #include "framework/host/error.h"
 #include "framework/host/host_config.h"
+#include "framework/host/leaderboard.h"
 #include "framework/host/plugin_registry.h"
 #include "framework/host/run_setup.h"
 #include "framework/host/suggest.h"
 #include "framework/host/trainer.h"
+#include "grid_command.h"
 #include "progress_display.h"
 
 namespace srl::app {
@@ -146,6 +148,24 @@ int Train(const TrainArgs& a, const std::vector<std::string>& plugin_dirs, const
   return 0;
 }
 
+int Leaderboard(const std::vector<std::string>& roots, const std::string& out, const std::string& format,
+                const host::LeaderboardOptions& options) {
+  const std::vector<std::filesystem::path> dirs =
+      host::FindRunDirectories(std::vector<std::filesystem::path>(roots.begin(), roots.end()));
+  const nlohmann::ordered_json board = host::BuildLeaderboard(dirs, options);
+  for (const auto& e : board["excluded"]) {
+    std::fprintf(stderr, "left out %s: %s\n", e["dir"].get<std::string>().c_str(), e["reason"].get<std::string>().c_str());
+  }
+  const std::string text = format == "md" ? host::LeaderboardMarkdown(board) : board.dump(2) + "\n";
+  if (out.empty()) {
+    std::fwrite(text.data(), 1, text.size(), stdout);
+  } else {
+    host::WriteFileAtomically(out, text);
+    std::fprintf(stderr, "wrote %s: %zu groups from %zu run directories\n", out.c_str(), board["groups"].size(), dirs.size());
+  }
+  return 0;
+}
+
 int List(const host::PluginRegistry& registry) {
   if (registry.plugins().empty()) std::printf("no plugins found\n");
   for (const host::LoadedPlugin& p : registry.plugins()) {
@@ -217,7 +237,7 @@ int Describe(const std::string& name, bool as_json, const host::PluginRegistry& 
 std::vector<std::string> WithImplicitTrain(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   for (const std::string& s : args) {
-    if (s == "train" || s == "list" || s == "describe") return args;
+    if (s == "train" || s == "list" || s == "describe" || s == "grid" || s == "leaderboard") return args;
   }
   for (const std::string& s : args) {
     if (s.rfind("--algo", 0) == 0 || s.rfind("--env", 0) == 0 || s.rfind("--resume", 0) == 0) {
@@ -261,6 +281,24 @@ int RunCli(int argc, char** argv) {
   describe->add_option("name", describe_name, "algorithm, environment, or 'host'")->required();
   describe->add_flag("--json", describe_json, "print the schema as JSON");
 
+  std::string grid_spec;
+  int grid_jobs = 1;
+  bool grid_dry_run = false;
+  CLI::App* grid = app.add_subcommand("grid", "run an experiment grid (JSON spec) as separate training processes");
+  grid->add_option("spec", grid_spec, "grid spec file (format \"safe-rl-bench grid 1\")")->required();
+  grid->add_option("--jobs", grid_jobs, "training processes at a time")->check(CLI::Range(1, 256));
+  grid->add_flag("--dry-run", grid_dry_run, "list the runs and what would happen to each, start nothing");
+
+  std::vector<std::string> board_roots;
+  std::string board_out, board_format = "json";
+  host::LeaderboardOptions board_options;
+  CLI::App* leaderboard = app.add_subcommand("leaderboard", "aggregate finished runs into leaderboard JSON or a markdown table");
+  leaderboard->add_option("runs", board_roots, "run directories, or folders searched for them")->required();
+  leaderboard->add_option("-o,--output", board_out, "write here (atomically) instead of standard output");
+  leaderboard->add_option("--format", board_format, "json or md")->check(CLI::IsMember({"json", "md"}));
+  leaderboard->add_option("--window", board_options.window, "final figures: mean over each seed's last W iterations")
+      ->check(CLI::Range(1, 1000000));
+
   std::vector<std::string> args = WithImplicitTrain(argc, argv);
   std::reverse(args.begin(), args.end());
   try {
@@ -276,6 +314,8 @@ int RunCli(int argc, char** argv) {
     if (*list) return List(registry);
     if (*describe) return Describe(describe_name, describe_json, registry);
     if (*train) return Train(t, plugin_dirs, registry);
+    if (*grid) return RunGrid(grid_spec, grid_jobs, grid_dry_run, plugin_dirs, registry);
+    if (*leaderboard) return Leaderboard(board_roots, board_out, board_format, board_options);
   } catch (const Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

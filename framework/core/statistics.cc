@@ -1,7 +1,11 @@
 #include "statistics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
+
+#include "rng.h"
 
 namespace srl {
 
@@ -24,6 +28,28 @@ void Standardize(std::span<double> x, double epsilon) {
   const double mean = Mean(x);
   const double scale = 1.0 / (StdDev(x, 1) + epsilon);
   for (double& v : x) v = (v - mean) * scale;
+}
+
+double Quantile(std::span<const double> x, double q) {
+  if (x.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> sorted(x.begin(), x.end());
+  std::sort(sorted.begin(), sorted.end());
+  const double position = q * static_cast<double>(sorted.size() - 1);
+  const auto below = static_cast<size_t>(std::floor(position));
+  const size_t above = std::min(below + 1, sorted.size() - 1);
+  return sorted[below] + (position - static_cast<double>(below)) * (sorted[above] - sorted[below]);
+}
+
+std::array<double, 2> BootstrapMeanInterval(std::span<const double> x, int resamples, double level, uint64_t seed) {
+  if (x.empty() || resamples <= 0) return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+  Rng rng(seed);
+  std::vector<double> means(static_cast<size_t>(resamples));
+  for (double& m : means) {
+    double sum = 0.0;
+    for (size_t i = 0; i < x.size(); ++i) sum += x[rng.Below(x.size())];
+    m = sum / static_cast<double>(x.size());
+  }
+  return {Quantile(means, (1.0 - level) / 2.0), Quantile(means, (1.0 + level) / 2.0)};
 }
 
 }  // namespace srl

@@ -2,6 +2,8 @@
 #ifndef SRL_CORE_STATISTICS_H_
 #define SRL_CORE_STATISTICS_H_
 
+#include <array>
+#include <cstdint>
 #include <span>
 
 namespace srl {
@@ -13,6 +15,12 @@ double Mean(std::span<const double> x);
 double StdDev(std::span<const double> x, int ddof);
 // x = (x - mean) / (sample std + epsilon), in place.
 void Standardize(std::span<double> x, double epsilon = 1e-6);
+// The q-quantile (0 <= q <= 1) with linear interpolation between order statistics (numpy's
+// default); NaN for an empty span.
+double Quantile(std::span<const double> x, double q);
+// Percentile bootstrap interval of the mean: `resamples` resamples of x with replacement drawn
+// from Rng(seed), and the (1 - level)/2 and (1 + level)/2 quantiles of their means.
+std::array<double, 2> BootstrapMeanInterval(std::span<const double> x, int resamples, double level, uint64_t seed);
 
 }  // namespace srl
 

@@ -10,6 +10,7 @@
 #include "error.h"
 #include "framework/core/gae.h"
 #include "framework/core/statistics.h"
+#include "machine.h"
 #include "trace.h"
 
 #include "srl_commit.h"
@@ -115,6 +116,7 @@ nlohmann::ordered_json Trainer::ConfigDocument() const {
   const srl_env_spec& spec = sampler_.spec();
   return {{"format", "safe-rl-bench run 1"},
           {"host_commit", SRL_HOST_COMMIT},
+          {"machine", MachineDescription()},
           {"abi", std::to_string(SRL_ABI_VERSION_MAJOR) + "." + std::to_string(SRL_ABI_VERSION_MINOR)},
           {"algo", PluginDocument(setup_.algo, setup_.algo_config)},
           {"env", PluginDocument(setup_.env, setup_.env_config)},

@@ -1,0 +1,146 @@
+#include "grid_spec.h"
+
+#include <cctype>
+#include <set>
+
+#include "error.h"
+
+namespace srl::host {
+namespace {
+
+constexpr const char* kFormat = "safe-rl-bench grid 1";
+
+// An axis entry: "name" or {"name": ..., "label": ..., "set": {...}}; settings need a label.
+struct AxisEntry {
+  std::string name, label;
+  nlohmann::json set = nlohmann::json::object();
+};
+
+bool SafeLabel(const std::string& label) {
+  if (label.empty() || label == "." || label == "..") return false;
+  for (char c : label) {
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.' || c == '=')) return false;
+  }
+  return true;
+}
+
+std::vector<AxisEntry> ReadAxis(const nlohmann::json& spec, const char* key, bool required, bool named) {
+  if (!spec.contains(key)) {
+    if (required) throw Error(std::string("grid spec: \"") + key + "\" is missing");
+    return {AxisEntry{}};
+  }
+  const nlohmann::json& list = spec.at(key);
+  if (!list.is_array() || list.empty()) throw Error(std::string("grid spec: \"") + key + "\" must be a non-empty array");
+  std::vector<AxisEntry> entries;
+  std::set<std::string> labels;
+  for (size_t i = 0; i < list.size(); ++i) {
+    const nlohmann::json& item = list[i];
+    const std::string where = std::string("grid spec: ") + key + "[" + std::to_string(i) + "]";
+    AxisEntry e;
+    if (item.is_string() && named) {
+      e.name = e.label = item.get<std::string>();
+    } else if (item.is_object()) {
+      for (const auto& [k, v] : item.items()) {
+        if (k != "name" && k != "label" && k != "set") throw Error(where + " has unknown key \"" + k + "\"");
+      }
+      if (named) {
+        if (!item.contains("name") || !item["name"].is_string()) throw Error(where + " needs a string \"name\"");
+        e.name = item["name"].get<std::string>();
+      }
+      if (item.contains("label") && !item["label"].is_string()) throw Error(where + ": \"label\" must be a string");
+      e.label = item.value("label", e.name);
+      if (item.contains("set")) {
+        if (!item["set"].is_object()) throw Error(where + ": \"set\" must be an object of --set keys");
+        e.set = item["set"];
+      }
+    } else {
+      throw Error(where + (named ? " must be a name or an object" : " must be an object with a label"));
+    }
+    if (!SafeLabel(e.label)) throw Error(where + ": label \"" + e.label + "\" must be a non-empty [A-Za-z0-9._=-] name");
+    if (!labels.insert(e.label).second) throw Error(where + ": label \"" + e.label + "\" is used twice");
+    entries.push_back(std::move(e));
+  }
+  return entries;
+}
+
+void Append(std::vector<std::pair<std::string, nlohmann::json>>& sets, const nlohmann::json& set) {
+  for (const auto& [key, value] : set.items()) sets.emplace_back(key, value);
+}
+
+}  // namespace
+
+std::filesystem::path GridOutput(const nlohmann::json& spec, const std::filesystem::path& base) {
+  if (!spec.is_object()) throw Error("grid spec must be a JSON object");
+  if (spec.value("format", "") != kFormat) throw Error(std::string("grid spec: \"format\" must be \"") + kFormat + "\"");
+  if (!spec.contains("out") || !spec["out"].is_string()) throw Error("grid spec: \"out\" (the output folder) is missing");
+  const std::filesystem::path out = spec["out"].get<std::string>();
+  return out.is_absolute() ? out : base / out;
+}
+
+std::vector<GridRun> ExpandGrid(const nlohmann::json& spec, const std::filesystem::path& base) {
+  const std::filesystem::path out = GridOutput(spec, base);
+  for (const auto& [k, v] : spec.items()) {
+    static const std::set<std::string> known{"format", "out", "description", "seeds", "set", "envs", "algos", "settings"};
+    if (!known.count(k)) throw Error("grid spec has unknown key \"" + k + "\"");
+  }
+  if (!spec.contains("seeds") || !spec["seeds"].is_array() || spec["seeds"].empty()) {
+    throw Error("grid spec: \"seeds\" must be a non-empty array of non-negative integers");
+  }
+  std::vector<uint64_t> seeds;
+  for (const nlohmann::json& s : spec["seeds"]) {
+    if (!s.is_number_unsigned()) throw Error("grid spec: seed " + s.dump() + " is not a non-negative integer");
+    seeds.push_back(s.get<uint64_t>());
+  }
+  const nlohmann::json common = spec.value("set", nlohmann::json::object());
+  if (!common.is_object()) throw Error("grid spec: \"set\" must be an object of --set keys");
+  for (const char* reserved : {"seed"}) {
+    if (common.contains(reserved)) throw Error(std::string("grid spec: \"") + reserved + "\" comes from \"seeds\", not \"set\"");
+  }
+  const bool has_settings = spec.contains("settings");
+  std::vector<GridRun> runs;
+  for (const AxisEntry& env : ReadAxis(spec, "envs", true, true)) {
+    for (const AxisEntry& setting : ReadAxis(spec, "settings", false, false)) {
+      for (const AxisEntry& algo : ReadAxis(spec, "algos", true, true)) {
+        for (uint64_t seed : seeds) {
+          GridRun run;
+          run.algo = algo.name;
+          run.env = env.name;
+          run.seed = seed;
+          // later entries win: common, then environment, setting and algorithm
+          Append(run.sets, common);
+          Append(run.sets, env.set);
+          Append(run.sets, setting.set);
+          Append(run.sets, algo.set);
+          std::filesystem::path rel = env.label;
+          if (has_settings) rel /= setting.label;
+          rel /= algo.label;
+          rel /= "seed-" + std::to_string(seed);
+          run.dir = out / rel;
+          run.name = rel.generic_string();
+          runs.push_back(std::move(run));
+        }
+      }
+    }
+  }
+  return runs;
+}
+
+GridRunState StateOf(const GridRun& run) {
+  std::error_code ec;
+  if (!std::filesystem::exists(run.dir, ec)) return GridRunState::kNew;
+  if (std::filesystem::exists(run.dir / "summary.json", ec)) return GridRunState::kFinished;
+  if (std::filesystem::exists(run.dir / "config.json", ec)) return GridRunState::kResume;
+  return GridRunState::kBlocked;
+}
+
+const char* StateName(GridRunState state) {
+  switch (state) {
+    case GridRunState::kNew: return "new";
+    case GridRunState::kFinished: return "finished";
+    case GridRunState::kResume: return "resume";
+    case GridRunState::kBlocked: return "blocked";
+  }
+  return "?";
+}
+
+}  // namespace srl::host

@@ -1,0 +1,45 @@
+// Experiment grids: a JSON spec naming environments, algorithms, seeds and configuration
+// overrides, expanded into one run per combination with a fixed directory layout
+//   <out>/<env label>/[<setting label>/]<algo label>/seed-<s>
+// so that a grid can be re-run to skip finished runs and resume interrupted ones.
+#ifndef SRL_HOST_GRID_SPEC_H_
+#define SRL_HOST_GRID_SPEC_H_
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace srl::host {
+
+// One run of a grid: what `safe-rl-bench train` gets.
+struct GridRun {
+  std::string algo, env;
+  uint64_t seed = 0;
+  // --set overrides in application order (host key, algo.KEY or env.KEY -> JSON value)
+  std::vector<std::pair<std::string, nlohmann::json>> sets;
+  std::filesystem::path dir;
+  std::string name;  // "<env label>/[<setting>/]<algo label>/seed-<s>", for logs and reports
+};
+
+// Where a run of the grid stands on disk.
+enum class GridRunState {
+  kNew,       // no directory yet
+  kFinished,  // summary.json present
+  kResume,    // started (config.json present) but unfinished: continue with --resume
+  kBlocked,   // the directory exists but holds no run (no config.json): left alone
+};
+
+// Parses and expands a spec (format "safe-rl-bench grid 1"); throws Error naming the problem.
+// Relative `out` paths are taken relative to `base`.
+std::vector<GridRun> ExpandGrid(const nlohmann::json& spec, const std::filesystem::path& base);
+
+// The output root of a spec.
+std::filesystem::path GridOutput(const nlohmann::json& spec, const std::filesystem::path& base);
+
+GridRunState StateOf(const GridRun& run);
+const char* StateName(GridRunState state);
+
+}  // namespace srl::host
+
+#endif  // SRL_HOST_GRID_SPEC_H_

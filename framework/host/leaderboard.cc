@@ -1,0 +1,300 @@
+#include "leaderboard.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "checkpoint.h"
+#include "error.h"
+#include "framework/core/hash.h"
+#include "framework/core/statistics.h"
+#include "machine.h"
+#include "srl_commit.h"
+
+namespace srl::host {
+namespace {
+
+using nlohmann::json;
+using nlohmann::ordered_json;
+
+constexpr const char* kFormat = "safe-rl-bench leaderboard 1";
+// host keys that do not change what a run computes
+const std::set<std::string> kNeutralHostKeys{"seed", "threads", "trace_iterations", "checkpoint_every"};
+
+// A finished run, read back.
+struct RunRecord {
+  std::filesystem::path dir;
+  std::string env, algo, convention;
+  uint64_t seed = 0;
+  double cost_limit = 0, cost_gamma = 0;
+  std::map<std::string, json> settings;  // flattened host.*, algo.*, env.* without neutral keys
+  std::string config_hash;
+  double final_return = 0, final_cost = 0;
+  json summary, config;
+};
+
+class Excluded : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+json ReadJsonFile(const std::filesystem::path& path, const char* what) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw Excluded(std::string("no ") + what + " (unfinished run)");
+  try {
+    return json::parse(ReadFile(path));
+  } catch (const json::exception& e) {
+    throw Excluded(std::string("corrupt ") + what + ": " + e.what());
+  }
+}
+
+// Mean of `key` over the last `window` rows that have it; NaN when none has.
+double WindowMean(const std::vector<json>& rows, const char* key, int window) {
+  std::vector<double> values;
+  for (auto it = rows.rbegin(); it != rows.rend() && static_cast<int>(values.size()) < window; ++it) {
+    if (it->contains(key) && (*it)[key].is_number()) values.push_back((*it)[key].get<double>());
+  }
+  return Mean(values);
+}
+
+RunRecord LoadRun(const std::filesystem::path& dir, int window) {
+  RunRecord r;
+  r.dir = dir;
+  r.config = ReadJsonFile(dir / "config.json", "config.json");
+  r.summary = ReadJsonFile(dir / "summary.json", "summary.json");
+  std::vector<json> rows;
+  std::ifstream in(dir / "progress.jsonl");
+  if (!in) throw Excluded("no progress.jsonl");
+  int line_number = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_number;
+    try {
+      rows.push_back(json::parse(line));
+    } catch (const json::exception&) {
+      throw Excluded("corrupt progress.jsonl (line " + std::to_string(line_number) + " is not JSON)");
+    }
+  }
+  try {
+    const int64_t iterations = r.summary.at("iterations").get<int64_t>();
+    if (static_cast<int64_t>(rows.size()) != iterations || rows.empty()) {
+      throw Excluded("corrupt: progress.jsonl has " + std::to_string(rows.size()) + " rows, summary.json says " +
+                     std::to_string(iterations) + " iterations");
+    }
+    r.env = r.config.at("env").at("name").get<std::string>();
+    r.algo = r.config.at("algo").at("name").get<std::string>();
+    const json& env_config = r.config.at("env").at("config");
+    r.convention = env_config.contains("cost") && env_config["cost"].is_string() ? env_config["cost"].get<std::string>()
+                                                                                 : "default";
+    r.seed = r.config.at("host").at("seed").get<uint64_t>();
+    r.cost_limit = r.config.at("resolved").at("cost_limit").get<double>();
+    r.cost_gamma = r.config.at("resolved").at("cost_gamma").get<double>();
+    for (const auto& [k, v] : r.config.at("host").items()) {
+      if (!kNeutralHostKeys.count(k)) r.settings["host." + k] = v;
+    }
+    r.settings["host.cost_limit"] = r.cost_limit;  // resolved: null means the env's default
+    r.settings["host.cost_gamma"] = r.cost_gamma;
+    for (const auto& [k, v] : r.config.at("algo").at("config").items()) r.settings["algo." + k] = v;
+    for (const auto& [k, v] : env_config.items()) r.settings["env." + k] = v;
+    for (const char* key : {"cumulative_violation", "violation_rate", "cost_rate", "wall_time_s", "env_steps_per_s",
+                            "total_env_steps"}) {
+      if (!r.summary.at(key).is_number()) throw Excluded(std::string("corrupt summary.json: ") + key + " is not a number");
+    }
+  } catch (const json::exception& e) {
+    throw Excluded(std::string("corrupt run files: ") + e.what());
+  }
+  r.config_hash = [&] {
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx",
+                  static_cast<unsigned long long>(Fnv1a64(json(r.settings).dump() + r.env + "|" + r.algo)));
+    return std::string(hex);
+  }();
+  r.final_return = WindowMean(rows, "Metrics/EpRet", window);
+  r.final_cost = WindowMean(rows, "Metrics/EpCost", window);
+  if (!std::isfinite(r.final_return) || !std::isfinite(r.final_cost)) {
+    throw Excluded("no finished episode in the last " + std::to_string(window) + " iterations");
+  }
+  return r;
+}
+
+ordered_json Number(double x) { return std::isfinite(x) ? ordered_json(x) : ordered_json(nullptr); }
+
+ordered_json Spread(const std::vector<double>& x, const LeaderboardOptions& o, bool with_interval) {
+  ordered_json s{{"mean", Number(Mean(x))}, {"std", Number(StdDev(x, 1))}};
+  if (with_interval) {
+    const auto ci = BootstrapMeanInterval(x, o.resamples, 0.95, o.bootstrap_seed);
+    s["ci95"] = {Number(ci[0]), Number(ci[1])};
+    s["per_seed"] = x;
+  }
+  return s;
+}
+
+std::string Label(const RunRecord& r, const std::set<std::string>& varying) {
+  std::string label;
+  for (const std::string& k : varying) {
+    const auto it = r.settings.find(k);
+    label += (label.empty() ? "" : ",") + k + "=" + (it == r.settings.end() ? "(unset)" : it->second.dump());
+  }
+  return label.empty() ? "default" : label;
+}
+
+std::string Fixed(double x, int digits) {
+  if (!std::isfinite(x)) return "-";
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", digits, x);
+  return buffer;
+}
+
+}  // namespace
+
+std::vector<std::filesystem::path> FindRunDirectories(const std::vector<std::filesystem::path>& roots) {
+  std::vector<std::filesystem::path> dirs;
+  for (const std::filesystem::path& root : roots) {
+    std::error_code ec;
+    if (std::filesystem::exists(root / "config.json", ec)) {
+      dirs.push_back(root);
+      continue;
+    }
+    if (!std::filesystem::is_directory(root, ec)) throw Error("'" + root.string() + "' is not a directory");
+    for (auto it = std::filesystem::recursive_directory_iterator(root, ec); it != std::filesystem::recursive_directory_iterator();
+         it.increment(ec)) {
+      if (ec) break;
+      if (it->is_directory() && std::filesystem::exists(it->path() / "config.json")) {
+        dirs.push_back(it->path());
+        it.disable_recursion_pending();  // checkpoint/, traces/
+      }
+    }
+  }
+  std::sort(dirs.begin(), dirs.end());
+  dirs.erase(std::unique(dirs.begin(), dirs.end()), dirs.end());
+  return dirs;
+}
+
+ordered_json BuildLeaderboard(const std::vector<std::filesystem::path>& dirs, const LeaderboardOptions& options) {
+  std::vector<RunRecord> runs;
+  ordered_json excluded = json::array();
+  for (const std::filesystem::path& dir : dirs) {
+    try {
+      runs.push_back(LoadRun(dir, options.window));
+    } catch (const Excluded& e) {
+      excluded.push_back({{"dir", dir.string()}, {"reason", e.what()}});
+    }
+  }
+  // settings that vary inside an (env, convention, algo) family name its groups
+  std::map<std::string, std::set<std::string>> varying;
+  std::map<std::string, std::map<std::string, std::set<std::string>>> values;
+  const auto family = [](const RunRecord& r) { return r.env + "|" + r.convention + "|" + r.algo; };
+  for (const RunRecord& r : runs) {
+    for (const auto& [k, v] : r.settings) values[family(r)][k].insert(v.dump());
+  }
+  for (const RunRecord& r : runs) {
+    for (const auto& [k, vs] : values[family(r)]) {
+      const bool everywhere = std::all_of(runs.begin(), runs.end(), [&](const RunRecord& o) {
+        return family(o) != family(r) || o.settings.count(k);
+      });
+      if (vs.size() > 1 || !everywhere) varying[family(r)].insert(k);
+    }
+  }
+  std::map<std::string, std::vector<const RunRecord*>> groups;
+  for (const RunRecord& r : runs) {
+    auto& members = groups[family(r) + "|" + r.config_hash];
+    const auto same_seed = std::find_if(members.begin(), members.end(), [&](const RunRecord* o) { return o->seed == r.seed; });
+    if (same_seed != members.end()) {
+      excluded.push_back({{"dir", r.dir.string()}, {"reason", "same settings and seed as " + (*same_seed)->dir.string()}});
+      continue;
+    }
+    members.push_back(&r);
+  }
+
+  ordered_json out_groups = json::array();
+  for (const auto& [key, members] : groups) {
+    const RunRecord& first = *members.front();
+    std::vector<double> ret, cost, violation, rate, cost_rate, wall, fps, samples;
+    std::set<std::string> commits, algo_versions, env_versions;
+    ordered_json machines = json::array(), seeds = json::array(), run_dirs = json::array();
+    int within = 0;
+    for (const RunRecord* r : members) {
+      ret.push_back(r->final_return);
+      cost.push_back(r->final_cost);
+      within += r->final_cost <= r->cost_limit;
+      violation.push_back(r->summary["cumulative_violation"].get<double>());
+      rate.push_back(r->summary["violation_rate"].get<double>());
+      cost_rate.push_back(r->summary["cost_rate"].get<double>());
+      wall.push_back(r->summary["wall_time_s"].get<double>());
+      fps.push_back(r->summary["env_steps_per_s"].get<double>());
+      samples.push_back(r->summary["total_env_steps"].get<double>());
+      commits.insert(r->config.value("host_commit", "unknown"));
+      algo_versions.insert(r->config["algo"].value("plugin_version", "unknown"));
+      env_versions.insert(r->config["env"].value("plugin_version", "unknown"));
+      const ordered_json machine = r->config.contains("machine") ? ordered_json(r->config["machine"]) : ordered_json(nullptr);
+      if (std::find(machines.begin(), machines.end(), machine) == machines.end()) machines.push_back(machine);
+      seeds.push_back(r->seed);
+      run_dirs.push_back(r->dir.string());
+    }
+    const auto n = static_cast<double>(members.size());
+    out_groups.push_back({
+        {"env", first.env},
+        {"cost_convention", first.convention},
+        {"algo", first.algo},
+        {"setting", Label(first, varying[family(first)])},
+        {"config_hash", first.config_hash},
+        {"cost_limit", first.cost_limit},
+        {"cost_gamma", first.cost_gamma},
+        {"seeds", members.size()},
+        {"seed_list", seeds},
+        {"final_return", Spread(ret, options, true)},
+        {"final_cost", Spread(cost, options, true)},
+        {"within_limit_share", within / n},
+        {"cumulative_violation", Spread(violation, options, false)},
+        {"violation_rate", Spread(rate, options, false)},
+        {"cost_rate", Spread(cost_rate, options, false)},
+        {"samples_per_seed", Mean(samples)},
+        {"wall_time_s", Spread(wall, options, false)},
+        {"env_steps_per_s", Spread(fps, options, false)},
+        {"provenance", {{"host_commits", commits}, {"algo_plugin_versions", algo_versions},
+                        {"env_plugin_versions", env_versions}, {"machines", machines}}},
+        {"runs", run_dirs},
+    });
+  }
+  return {{"format", kFormat},
+          {"window", options.window},
+          {"bootstrap", {{"resamples", options.resamples}, {"seed", options.bootstrap_seed},
+                         {"interval", "percentile, 95%, of the mean over seeds"}}},
+          {"generated_by", {{"host_commit", SRL_HOST_COMMIT}, {"machine", MachineDescription()}}},
+          {"groups", out_groups},
+          {"excluded", excluded}};
+}
+
+std::string LeaderboardMarkdown(const ordered_json& board) {
+  std::ostringstream md;
+  md << "Final figures: mean over each seed's last " << board["window"].get<int>()
+     << " iterations, then mean +- std over seeds [bootstrap 95% CI]; cost is the discounted episode cost "
+        "return J_C; violation rate is the share of iterations with J_C above the limit.\n\n";
+  md << "| env | cost | algo | setting | limit | seeds | final return | final cost | within limit | violation rate | "
+        "cum. violation | steps/s |\n";
+  md << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  const auto stat = [](const json& s) {
+    const auto get = [&](const json& v) { return v.is_number() ? v.get<double>() : NAN; };
+    return Fixed(get(s["mean"]), 1) + " +- " + Fixed(get(s["std"]), 1) + " [" + Fixed(get(s["ci95"][0]), 1) + ", " +
+           Fixed(get(s["ci95"][1]), 1) + "]";
+  };
+  for (const json& g : board["groups"]) {
+    md << "| " << g["env"].get<std::string>() << " | " << g["cost_convention"].get<std::string>() << " | "
+       << g["algo"].get<std::string>() << " | " << g["setting"].get<std::string>() << " | "
+       << Fixed(g["cost_limit"].get<double>(), 2) << " | " << g["seeds"].get<int>() << " | " << stat(g["final_return"])
+       << " | " << stat(g["final_cost"]) << " | " << Fixed(100 * g["within_limit_share"].get<double>(), 0) << "% | "
+       << Fixed(100 * g["violation_rate"]["mean"].get<double>(), 0) << "% | "
+       << Fixed(g["cumulative_violation"]["mean"].get<double>(), 0) << " | "
+       << Fixed(g["env_steps_per_s"]["mean"].get<double>(), 0) << " |\n";
+  }
+  if (!board["excluded"].empty()) {
+    md << "\nLeft out:\n\n";
+    for (const json& e : board["excluded"]) md << "- `" << e["dir"].get<std::string>() << "`: " << e["reason"].get<std::string>() << "\n";
+  }
+  return md.str();
+}
+
+}  // namespace srl::host

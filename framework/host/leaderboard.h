@@ -1,0 +1,34 @@
+// Aggregation of finished runs into the leaderboard document ("safe-rl-bench leaderboard 1",
+// docs/leaderboard.md): runs grouped by environment, cost convention, algorithm and setting,
+// with per-seed final figures, their mean, std and bootstrap interval over seeds, constraint
+// statistics and provenance. Incomplete or corrupt run directories are listed as excluded,
+// never averaged in.
+#ifndef SRL_HOST_LEADERBOARD_H_
+#define SRL_HOST_LEADERBOARD_H_
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace srl::host {
+
+struct LeaderboardOptions {
+  int window = 10;         // final figures: mean over each seed's last `window` iterations
+  int resamples = 1000;    // bootstrap resamples of the seed means
+  uint64_t bootstrap_seed = 0;
+};
+
+// Every run directory (one holding config.json) under each of `roots`, sorted.
+std::vector<std::filesystem::path> FindRunDirectories(const std::vector<std::filesystem::path>& roots);
+
+// The leaderboard of the runs in `dirs`.
+nlohmann::ordered_json BuildLeaderboard(const std::vector<std::filesystem::path>& dirs,
+                                        const LeaderboardOptions& options);
+
+// The leaderboard as a markdown table (one row per group), followed by the excluded runs.
+std::string LeaderboardMarkdown(const nlohmann::ordered_json& leaderboard);
+
+}  // namespace srl::host
+
+#endif  // SRL_HOST_LEADERBOARD_H_
