@@ -91,8 +91,15 @@ pid_t Spawn(const std::vector<std::string>& argv, const std::filesystem::path& l
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
+  // its own process group: a Ctrl-C at the terminal reaches only the grid, which forwards it
+  // once (a child's second signal ends it at once, not resumably)
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attr, 0);
   pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0].c_str(), &actions, nullptr, args.data(), environ);
+  const int rc = posix_spawn(&pid, argv[0].c_str(), &actions, &attr, args.data(), environ);
+  posix_spawnattr_destroy(&attr);
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) throw Error("cannot start a training process: " + std::string(std::strerror(rc)));
   return pid;
@@ -135,7 +142,7 @@ int RunGrid(const std::string& spec_path, int jobs, bool dry_run, const std::vec
   std::vector<json> status(runs.size());
   const auto record = [&](size_t i, const char* state, const json& extra) {
     status[i] = {{"run", runs[i].name}, {"dir", runs[i].dir.string()}, {"state", state}};
-    status[i].update(extra);
+    if (!extra.is_null()) status[i].update(extra);  // `{}` is null, and update() refuses null
   };
   const auto write_status = [&] {
     host::WriteFileAtomically(out / "grid-status.json",
@@ -157,8 +164,13 @@ int RunGrid(const std::string& spec_path, int jobs, bool dry_run, const std::vec
               static_cast<size_t>(std::count(states.begin(), states.end(), GridRunState::kFinished)));
   std::fflush(stdout);
 
-  std::signal(SIGINT, OnGridSignal);
-  std::signal(SIGTERM, OnGridSignal);
+  // without SA_RESTART (which std::signal sets), so that waitpid returns EINTR and the signal
+  // is forwarded at once rather than when some run ends
+  struct sigaction action = {};
+  action.sa_handler = OnGridSignal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
   std::map<pid_t, Child> running;
   size_t next = 0, done = 0;
   bool forwarded = false;

@@ -52,6 +52,7 @@ std::vector<AxisEntry> ReadAxis(const nlohmann::json& spec, const char* key, boo
       if (item.contains("set")) {
         if (!item["set"].is_object()) throw Error(where + ": \"set\" must be an object of --set keys");
         e.set = item["set"];
+        if (e.set.contains("seed")) throw Error(where + ": \"seed\" comes from \"seeds\", not \"set\"");
       }
     } else {
       throw Error(where + (named ? " must be a name or an object" : " must be an object with a label"));
@@ -71,7 +72,7 @@ void Append(std::vector<std::pair<std::string, nlohmann::json>>& sets, const nlo
 
 std::filesystem::path GridOutput(const nlohmann::json& spec, const std::filesystem::path& base) {
   if (!spec.is_object()) throw Error("grid spec must be a JSON object");
-  if (spec.value("format", "") != kFormat) throw Error(std::string("grid spec: \"format\" must be \"") + kFormat + "\"");
+  if (!spec.contains("format") || spec["format"] != kFormat) throw Error(std::string("grid spec: \"format\" must be \"") + kFormat + "\"");
   if (!spec.contains("out") || !spec["out"].is_string()) throw Error("grid spec: \"out\" (the output folder) is missing");
   const std::filesystem::path out = spec["out"].get<std::string>();
   return out.is_absolute() ? out : base / out;
@@ -87,8 +88,12 @@ std::vector<GridRun> ExpandGrid(const nlohmann::json& spec, const std::filesyste
     throw Error("grid spec: \"seeds\" must be a non-empty array of non-negative integers");
   }
   std::vector<uint64_t> seeds;
+  std::set<uint64_t> seen;
   for (const nlohmann::json& s : spec["seeds"]) {
-    if (!s.is_number_unsigned()) throw Error("grid spec: seed " + s.dump() + " is not a non-negative integer");
+    if (!s.is_number_integer() || (!s.is_number_unsigned() && s.get<int64_t>() < 0)) {
+      throw Error("grid spec: seed " + s.dump() + " is not a non-negative integer");
+    }
+    if (!seen.insert(s.get<uint64_t>()).second) throw Error("grid spec: seed " + s.dump() + " is listed twice");
     seeds.push_back(s.get<uint64_t>());
   }
   const nlohmann::json common = spec.value("set", nlohmann::json::object());
