@@ -32,6 +32,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(NLopt REQUIRED)
 
 include(GNUInstallDirs)
 # every plugin library of the build lands here; the host searches it first

@@ -21,6 +21,7 @@
 #include "framework/host/trainer.h"
 #include "grid_command.h"
 #include "progress_display.h"
+#include "tune_command.h"
 
 namespace srl::app {
 namespace {
@@ -237,7 +238,7 @@ int Describe(const std::string& name, bool as_json, const host::PluginRegistry& 
 std::vector<std::string> WithImplicitTrain(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   for (const std::string& s : args) {
-    if (s == "train" || s == "list" || s == "describe" || s == "grid" || s == "leaderboard") return args;
+    if (s == "train" || s == "list" || s == "describe" || s == "grid" || s == "leaderboard" || s == "tune") return args;
   }
   for (const std::string& s : args) {
     if (s.rfind("--algo", 0) == 0 || s.rfind("--env", 0) == 0 || s.rfind("--resume", 0) == 0) {
@@ -299,6 +300,12 @@ int RunCli(int argc, char** argv) {
   leaderboard->add_option("--window", board_options.window, "final figures: mean over each seed's last W iterations")
       ->check(CLI::Range(1, 1000000));
 
+  std::string tune_spec;
+  int tune_jobs = 1;
+  CLI::App* tune = app.add_subcommand("tune", "derivative-free hyperparameter search (NLopt) over ordinary runs");
+  tune->add_option("spec", tune_spec, "tune spec file (format \"safe-rl-bench tune 1\")")->required();
+  tune->add_option("--jobs", tune_jobs, "training processes at a time (the seeds of a point)")->check(CLI::Range(1, 256));
+
   std::vector<std::string> args = WithImplicitTrain(argc, argv);
   std::reverse(args.begin(), args.end());
   try {
@@ -315,6 +322,7 @@ int RunCli(int argc, char** argv) {
     if (*describe) return Describe(describe_name, describe_json, registry);
     if (*train) return Train(t, plugin_dirs, registry);
     if (*grid) return RunGrid(grid_spec, grid_jobs, grid_dry_run, plugin_dirs, registry);
+    if (*tune) return RunTune(tune_spec, tune_jobs, plugin_dirs, registry);
     if (*leaderboard) return Leaderboard(board_roots, board_out, board_format, board_options);
   } catch (const Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

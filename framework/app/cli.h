@@ -1,4 +1,4 @@
-// The safe-rl-bench command line: train (and its short form), list, describe, grid, leaderboard.
+// The safe-rl-bench command line: train (and its short form), list, describe, grid, tune, leaderboard.
 #ifndef SRL_APP_CLI_H_
 #define SRL_APP_CLI_H_
 

@@ -1,0 +1,37 @@
+// Training runs as child processes: each GridRun becomes a `safe-rl-bench train` process of
+// this binary (`train --resume` for a started run), at most `jobs` at a time, with its console
+// output appended to <log_dir>/<run name>.log. Shared by the grid and tune commands.
+#ifndef SRL_APP_TRAINING_PROCESSES_H_
+#define SRL_APP_TRAINING_PROCESSES_H_
+
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "framework/host/grid_spec.h"
+
+namespace srl::app {
+
+// The command line that trains `run` from `state` (kNew or kResume).
+std::vector<std::string> TrainCommand(const host::GridRun& run, host::GridRunState state,
+                                      const std::vector<std::string>& plugin_dirs);
+// `argv` as a shell-quoted `safe-rl-bench ...` line, for dry runs.
+std::string QuotedCommand(const std::vector<std::string>& argv);
+
+// One status object per run: {"run", "dir", "state": finished|failed|stopped|pending|running,
+// and "seconds", "exit_code", "message" where they apply}.
+using RunStatuses = std::vector<nlohmann::json>;
+
+// Runs every run that is not finished and reports after each change through `changed`.
+// SIGINT or SIGTERM stops launching, forwards one SIGINT to each child (which stops
+// resumably) and sets `interrupted`. Finished runs are not touched; a directory that exists
+// without config.json is recorded as failed and left alone.
+RunStatuses RunTrainingProcesses(const std::vector<host::GridRun>& runs, int jobs,
+                                 const std::vector<std::string>& plugin_dirs, const std::filesystem::path& log_dir,
+                                 const std::function<void(const RunStatuses&)>& changed, bool& interrupted);
+
+}  // namespace srl::app
+
+#endif  // SRL_APP_TRAINING_PROCESSES_H_

@@ -1,0 +1,205 @@
+#include "tune_command.h"
+
+#include <nlopt.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "framework/host/checkpoint.h"
+#include "framework/host/error.h"
+#include "framework/host/leaderboard.h"
+#include "framework/host/tune_spec.h"
+#include "training_processes.h"
+
+namespace srl::app {
+namespace {
+
+using host::Error;
+using nlohmann::json;
+using nlohmann::ordered_json;
+
+// One evaluated point, read back from its runs through the leaderboard.
+struct Evaluation {
+  double final_return, final_cost, cost_limit;
+  bool feasible() const { return final_cost <= cost_limit; }
+};
+
+class Search {
+ public:
+  Search(const host::TuneSpec& spec, std::string spec_path, int jobs, std::vector<std::string> plugin_dirs)
+      : spec_(spec), spec_path_(std::move(spec_path)), jobs_(jobs), plugin_dirs_(std::move(plugin_dirs)) {}
+
+  // The (rounded, in-bounds) point `x` trained and evaluated, or its earlier evaluation.
+  const Evaluation& Evaluate(const std::vector<double>& x) {
+    std::vector<double> point(x.size());
+    for (size_t i = 0; i < x.size(); ++i) {
+      const host::TuneParameter& p = spec_.parameters[i];
+      point[i] = std::clamp(host::RoundForTuning(x[i]), p.min, p.max);
+    }
+    if (const auto it = cache_.find(point); it != cache_.end()) return it->second;
+    const std::vector<host::GridRun> runs = host::TunePointRuns(spec_, point);
+    std::printf("evaluation %zu: %s\n", cache_.size() + 1, runs.front().dir.parent_path().filename().string().c_str());
+    std::fflush(stdout);
+    bool interrupted = false;
+    const RunStatuses statuses = RunTrainingProcesses(runs, jobs_, plugin_dirs_, spec_.out / "logs",
+                                                      [](const RunStatuses&) {}, interrupted);
+    if (interrupted) throw Interrupted();
+    std::vector<std::filesystem::path> dirs;
+    for (size_t i = 0; i < runs.size(); ++i) {
+      if (statuses[i]["state"] != "finished") {
+        throw Error("tune: run '" + runs[i].dir.string() + "' failed: " + statuses[i].value("message", "unknown error"));
+      }
+      dirs.push_back(runs[i].dir);
+    }
+    const ordered_json board = host::BuildLeaderboard(dirs, host::LeaderboardOptions{});
+    if (board["groups"].size() != 1 || !board["excluded"].empty()) {
+      throw Error("tune: the runs of " + runs.front().dir.parent_path().string() + " do not form one complete group");
+    }
+    const ordered_json& g = board["groups"][0];
+    const Evaluation e{g["final_return"]["mean"].get<double>(), g["final_cost"]["mean"].get<double>(),
+                       g["cost_limit"].get<double>()};
+    ordered_json values;
+    for (size_t i = 0; i < point.size(); ++i) values[spec_.parameters[i].key] = point[i];
+    log_.push_back({{"evaluation", log_.size() + 1},
+                    {"point", values},
+                    {"final_return", e.final_return},
+                    {"final_return_ci95", g["final_return"]["ci95"]},
+                    {"final_cost", e.final_cost},
+                    {"cost_limit", e.cost_limit},
+                    {"feasible", e.feasible()},
+                    {"runs", g["runs"]}});
+    std::printf("  return %.2f, cost %.3f (limit %.3f)%s\n", e.final_return, e.final_cost, e.cost_limit,
+                e.feasible() ? "" : ", over the limit");
+    std::fflush(stdout);
+    Write("running");
+    return cache_.emplace(point, e).first->second;
+  }
+
+  // tune.json: the spec, every evaluation in order, the best feasible one so far, the state.
+  void Write(const std::string& state) const {
+    ordered_json best = nullptr;
+    for (const ordered_json& e : log_) {
+      if (e["feasible"] && (best.is_null() || e["final_return"] > best["final_return"])) best = e;
+    }
+    host::WriteFileAtomically(spec_.out / "tune.json",
+                              ordered_json{{"format", "safe-rl-bench tune result 1"},
+                                           {"spec", spec_path_},
+                                           {"method", spec_.method},
+                                           {"state", state},
+                                           {"evaluations", log_},
+                                           {"best_feasible", best}}
+                                      .dump(2) + "\n");
+  }
+
+  const ordered_json& log() const { return log_; }
+
+  struct Interrupted {};
+
+ private:
+  const host::TuneSpec& spec_;
+  std::string spec_path_;
+  int jobs_;
+  std::vector<std::string> plugin_dirs_;
+  std::map<std::vector<double>, Evaluation> cache_;
+  ordered_json log_ = ordered_json::array();
+};
+
+struct Callback {
+  Search* search;
+  const host::TuneSpec* spec;
+  std::string error;
+  bool interrupted = false;
+};
+
+// Runs `f` for NLopt, which cannot carry C++ exceptions: a failure is kept and the search
+// stopped with nlopt::forced_stop.
+template <typename F>
+double Guarded(Callback& c, F&& f) {
+  try {
+    return f();
+  } catch (const Search::Interrupted&) {
+    c.interrupted = true;
+  } catch (const std::exception& e) {
+    c.error = e.what();
+  }
+  throw nlopt::forced_stop();
+}
+
+double Objective(unsigned, const double* x, double*, void* data) {
+  auto& c = *static_cast<Callback*>(data);
+  return Guarded(c, [&] {
+    const Evaluation& e = c.search->Evaluate(std::vector<double>(x, x + c.spec->parameters.size()));
+    // COBYLA keeps the limit as a constraint; BOBYQA has only bounds, so it pays for excess cost
+    return c.spec->method == "cobyla" ? e.final_return
+                                      : e.final_return - c.spec->penalty * std::max(0.0, e.final_cost - e.cost_limit);
+  });
+}
+
+double CostConstraint(unsigned, const double* x, double*, void* data) {
+  auto& c = *static_cast<Callback*>(data);
+  return Guarded(c, [&] {
+    const Evaluation& e = c.search->Evaluate(std::vector<double>(x, x + c.spec->parameters.size()));
+    return e.final_cost - e.cost_limit;  // <= 0: within the limit
+  });
+}
+
+}  // namespace
+
+int RunTune(const std::string& spec_path, int jobs, const std::vector<std::string>& plugin_dirs,
+            const host::PluginRegistry& registry) {
+  json doc;
+  try {
+    doc = json::parse(host::ReadFile(spec_path));
+  } catch (const json::parse_error& e) {
+    throw Error("malformed JSON in tune spec '" + spec_path + "': " + e.what());
+  }
+  const host::TuneSpec spec = host::ParseTuneSpec(doc, std::filesystem::current_path());
+  registry.Find(SRL_KIND_ALGORITHM, spec.algo);
+  registry.Find(SRL_KIND_ENVIRONMENT, spec.env);
+  std::filesystem::create_directories(spec.out);
+
+  const auto n = static_cast<unsigned>(spec.parameters.size());
+  nlopt::opt opt(spec.method == "cobyla" ? nlopt::LN_COBYLA : nlopt::LN_BOBYQA, n);
+  std::vector<double> lower, upper, step, x;
+  for (const host::TuneParameter& p : spec.parameters) {
+    lower.push_back(p.min);
+    upper.push_back(p.max);
+    step.push_back((p.max - p.min) / 4.0);
+    x.push_back(p.init);
+  }
+  opt.set_lower_bounds(lower);
+  opt.set_upper_bounds(upper);
+  opt.set_initial_step(step);
+  opt.set_maxeval(spec.max_evaluations);
+  opt.set_xtol_rel(1e-3);  // points closer than the 6-digit rounding are the same runs anyway
+
+  Search search(spec, spec_path, jobs, plugin_dirs);
+  Callback callback{&search, &spec, "", false};
+  opt.set_max_objective(&Objective, &callback);
+  if (spec.method == "cobyla") opt.add_inequality_constraint(&CostConstraint, &callback, 0.0);
+  std::string outcome;
+  try {
+    double best = 0.0;
+    const nlopt::result result = opt.optimize(x, best);
+    outcome = "finished (NLopt result " + std::to_string(static_cast<int>(result)) + ")";
+  } catch (const nlopt::forced_stop&) {
+    if (callback.interrupted) {
+      search.Write("interrupted");
+      std::fprintf(stderr, "tune: interrupted; run the same command again to continue\n");
+      return 130;
+    }
+    search.Write("failed: " + callback.error);
+    throw Error(callback.error);
+  } catch (const nlopt::roundoff_limited&) {
+    outcome = "finished (NLopt: roundoff limited)";
+  }
+  search.Write(outcome);
+  std::printf("tune: %s after %zu evaluations; see %s\n", outcome.c_str(), search.log().size(),
+              (spec.out / "tune.json").string().c_str());
+  return 0;
+}
+
+}  // namespace srl::app

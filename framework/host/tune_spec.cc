@@ -1,0 +1,107 @@
+#include "tune_spec.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "error.h"
+
+namespace srl::host {
+namespace {
+
+constexpr const char* kFormat = "safe-rl-bench tune 1";
+
+std::string ValueText(double x) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", x);
+  return buffer;
+}
+
+double Number(const nlohmann::json& object, const char* key, const std::string& where) {
+  if (!object.contains(key) || !object[key].is_number()) throw Error(where + " needs a number \"" + key + "\"");
+  const double x = object[key].get<double>();
+  if (!std::isfinite(x)) throw Error(where + ": \"" + key + "\" must be finite");
+  return x;
+}
+
+}  // namespace
+
+double RoundForTuning(double x) { return std::stod(ValueText(x)); }
+
+TuneSpec ParseTuneSpec(const nlohmann::json& spec, const std::filesystem::path& base) {
+  if (!spec.is_object()) throw Error("tune spec must be a JSON object");
+  if (spec.value("format", "") != kFormat) throw Error(std::string("tune spec: \"format\" must be \"") + kFormat + "\"");
+  static const char* const kKnown[] = {"format", "description", "out", "algo", "env", "seeds", "set",
+                                       "parameters", "method", "max_evaluations", "penalty"};
+  for (const auto& [k, v] : spec.items()) {
+    if (std::find(std::begin(kKnown), std::end(kKnown), k) == std::end(kKnown)) {
+      throw Error("tune spec has unknown key \"" + k + "\"");
+    }
+  }
+  TuneSpec t;
+  for (const char* key : {"out", "algo", "env"}) {
+    if (!spec.contains(key) || !spec[key].is_string()) throw Error(std::string("tune spec needs a string \"") + key + "\"");
+  }
+  const std::filesystem::path out = spec["out"].get<std::string>();
+  t.out = out.is_absolute() ? out : base / out;
+  t.algo = spec["algo"].get<std::string>();
+  t.env = spec["env"].get<std::string>();
+  if (!spec.contains("seeds") || !spec["seeds"].is_array() || spec["seeds"].empty()) {
+    throw Error("tune spec: \"seeds\" must be a non-empty array of non-negative integers");
+  }
+  for (const nlohmann::json& s : spec["seeds"]) {
+    if (!s.is_number_unsigned()) throw Error("tune spec: seed " + s.dump() + " is not a non-negative integer");
+    t.seeds.push_back(s.get<uint64_t>());
+  }
+  t.set = spec.value("set", nlohmann::json::object());
+  if (!t.set.is_object()) throw Error("tune spec: \"set\" must be an object of --set keys");
+  if (t.set.contains("seed")) throw Error("tune spec: \"seed\" comes from \"seeds\", not \"set\"");
+  if (!spec.contains("parameters") || !spec["parameters"].is_object() || spec["parameters"].empty()) {
+    throw Error("tune spec: \"parameters\" must map --set keys to {\"min\", \"max\", \"init\"}");
+  }
+  for (const auto& [key, bounds] : spec["parameters"].items()) {
+    const std::string where = "tune spec: parameter \"" + key + "\"";
+    if (!bounds.is_object()) throw Error(where + " must be an object {\"min\", \"max\", \"init\"}");
+    if (t.set.contains(key)) throw Error(where + " is also fixed in \"set\"");
+    TuneParameter p{key, Number(bounds, "min", where), Number(bounds, "max", where), Number(bounds, "init", where)};
+    if (!(p.min < p.max) || p.init < p.min || p.init > p.max) {
+      throw Error(where + " needs min < max and init within [min, max]");
+    }
+    t.parameters.push_back(p);
+  }
+  t.method = spec.value("method", "cobyla");
+  if (t.method != "cobyla" && t.method != "bobyqa") throw Error("tune spec: \"method\" must be \"cobyla\" or \"bobyqa\"");
+  if (t.method == "bobyqa" && t.parameters.size() < 2) {
+    throw Error("tune spec: bobyqa needs at least 2 parameters; use cobyla for one");
+  }
+  if (spec.contains("max_evaluations")) {
+    if (!spec["max_evaluations"].is_number_integer() || spec["max_evaluations"].get<int>() < 1) {
+      throw Error("tune spec: \"max_evaluations\" must be a positive integer");
+    }
+    t.max_evaluations = spec["max_evaluations"].get<int>();
+  }
+  if (spec.contains("penalty")) t.penalty = Number(spec, "penalty", "tune spec");
+  return t;
+}
+
+std::vector<GridRun> TunePointRuns(const TuneSpec& spec, const std::vector<double>& values) {
+  std::string label;
+  for (size_t i = 0; i < spec.parameters.size(); ++i) {
+    label += (i ? "_" : "") + spec.parameters[i].key + "=" + ValueText(values[i]);
+  }
+  std::vector<GridRun> runs;
+  for (uint64_t seed : spec.seeds) {
+    GridRun run;
+    run.algo = spec.algo;
+    run.env = spec.env;
+    run.seed = seed;
+    for (const auto& [k, v] : spec.set.items()) run.sets.emplace_back(k, v);
+    for (size_t i = 0; i < spec.parameters.size(); ++i) run.sets.emplace_back(spec.parameters[i].key, values[i]);
+    run.name = label + "/seed-" + std::to_string(seed);
+    run.dir = spec.out / label / ("seed-" + std::to_string(seed));
+    runs.push_back(std::move(run));
+  }
+  return runs;
+}
+
+}  // namespace srl::host
