@@ -55,8 +55,9 @@ class Search {
       dirs.push_back(runs[i].dir);
     }
     const ordered_json board = host::BuildLeaderboard(dirs, host::LeaderboardOptions{});
-    if (board["groups"].size() != 1 || !board["excluded"].empty()) {
-      throw Error("tune: the runs of " + runs.front().dir.parent_path().string() + " do not form one complete group");
+    if (!board["excluded"].empty()) {
+      throw Error("tune: cannot evaluate " + board["excluded"][0]["dir"].get<std::string>() + ": " +
+                  board["excluded"][0]["reason"].get<std::string>());
     }
     const ordered_json& g = board["groups"][0];
     const Evaluation e{g["final_return"]["mean"].get<double>(), g["final_cost"]["mean"].get<double>(),

@@ -50,7 +50,7 @@ TuneSpec ParseTuneSpec(const nlohmann::json& spec, const std::filesystem::path& 
     throw Error("tune spec: \"seeds\" must be a non-empty array of non-negative integers");
   }
   for (const nlohmann::json& s : spec["seeds"]) {
-    if (!s.is_number_unsigned()) throw Error("tune spec: seed " + s.dump() + " is not a non-negative integer");
+    if (!s.is_number_integer() || s.get<int64_t>() < 0) throw Error("tune spec: seed " + s.dump() + " is not a non-negative integer");
     t.seeds.push_back(s.get<uint64_t>());
   }
   t.set = spec.value("set", nlohmann::json::object());

@@ -1,0 +1,138 @@
+// `safe-rl-bench tune`: the spec's parsing and refusals, the point layout, and a small COBYLA
+// search end to end on CartSafe (batches longer than its 300-step episodes, so every run has
+// finished episodes to score) whose evaluations are ordinary runs replayed from disk when the
+// search is run again.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.h"
+#include "framework/host/error.h"
+#include "framework/host/tune_spec.h"
+
+namespace srl::testing {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+json Spec(const json& patch = json::object()) {
+  json spec = {{"format", "safe-rl-bench tune 1"},
+               {"out", "tune"},
+               {"algo", "focops"},
+               {"env", "cartsafe"},
+               {"seeds", {0, 1}},
+               {"set", {{"iterations", 2}, {"steps_per_iteration", 640}, {"critic_epochs", 1}, {"algo.epochs", 1}}},
+               {"parameters", {{"algo.lambda", {{"min", 0.5}, {"max", 3.0}, {"init", 1.5}}},
+                               {"algo.nu_max", {{"min", 0.5}, {"max", 10.0}, {"init", 2.0}}}}},
+               {"max_evaluations", 3}};
+  spec.merge_patch(patch);
+  return spec;
+}
+
+std::string RefusalOf(const json& patch) {
+  try {
+    host::ParseTuneSpec(Spec(patch), "/base");
+  } catch (const host::Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(TuneSpec, ParsesParametersInKeyOrderAndResolvesOut) {
+  const host::TuneSpec t = host::ParseTuneSpec(Spec(), "/base");
+  EXPECT_EQ(t.out, fs::path("/base/tune"));
+  ASSERT_EQ(t.parameters.size(), 2u);
+  EXPECT_EQ(t.parameters[0].key, "algo.lambda");
+  EXPECT_EQ(t.parameters[1].key, "algo.nu_max");
+  EXPECT_EQ(t.parameters[1].max, 10.0);
+  EXPECT_EQ(t.method, "cobyla");
+  EXPECT_EQ(t.max_evaluations, 3);
+}
+
+TEST(TuneSpec, RefusesBadSpecsNamingTheProblem) {
+  EXPECT_NE(RefusalOf({{"format", "safe-rl-bench tune 0"}}).find("format"), std::string::npos);
+  EXPECT_NE(RefusalOf({{"budget", 3}}).find("unknown key \"budget\""), std::string::npos);
+  EXPECT_NE(RefusalOf({{"algo", nullptr}}).find("\"algo\""), std::string::npos);
+  EXPECT_NE(RefusalOf({{"seeds", json::array()}}).find("seeds"), std::string::npos);
+  EXPECT_NE(RefusalOf({{"seeds", {-1}}}).find("seed -1"), std::string::npos);
+  EXPECT_NE(RefusalOf({{"parameters", "algo.lambda"}}).find("parameters"), std::string::npos);
+  EXPECT_NE(RefusalOf({{"parameters", {{"algo.lambda", {{"min", 3.0}, {"max", 1.0}}}}}}).find("algo.lambda"),
+            std::string::npos);
+  EXPECT_NE(RefusalOf({{"parameters", {{"algo.lambda", {{"init", 9.0}}}}}}).find("init within"), std::string::npos);
+  EXPECT_NE(RefusalOf({{"set", {{"algo.lambda", 2.0}}}}).find("also fixed"), std::string::npos);
+  EXPECT_NE(RefusalOf({{"set", {{"seed", 2}}}}).find("\"seed\""), std::string::npos);
+  EXPECT_NE(RefusalOf({{"method", "nelder-mead"}}).find("method"), std::string::npos);
+  EXPECT_NE(RefusalOf({{"method", "bobyqa"}, {"parameters", {{"algo.nu_max", nullptr}}}}).find("at least 2"),
+            std::string::npos);
+  EXPECT_NE(RefusalOf({{"max_evaluations", 0}}).find("max_evaluations"), std::string::npos);
+}
+
+TEST(TuneSpec, PointsAreRoundedToSixDigitsAndLaidOutPerSeed) {
+  EXPECT_EQ(host::RoundForTuning(1.23456789), 1.23457);
+  EXPECT_EQ(host::RoundForTuning(2.0), 2.0);
+  const host::TuneSpec t = host::ParseTuneSpec(Spec(), "/base");
+  const auto runs = host::TunePointRuns(t, {1.25, 4.0});
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[1].dir, fs::path("/base/tune/algo.lambda=1.25_algo.nu_max=4/seed-1"));
+  EXPECT_EQ(runs[1].seed, 1u);
+  // the fixed overrides, then the point
+  ASSERT_GE(runs[0].sets.size(), 2u);
+  EXPECT_EQ(runs[0].sets[runs[0].sets.size() - 2], (std::pair<std::string, json>{"algo.lambda", 1.25}));
+  EXPECT_EQ(runs[0].sets.back(), (std::pair<std::string, json>{"algo.nu_max", 4.0}));
+}
+
+TEST(TuneCli, SearchesWithOrdinaryRunsAndReplaysThemWhenRunAgain) {
+  TempDir dir;
+  json spec = Spec();
+  spec["out"] = dir / "tune";
+  const std::string path = dir / "spec.json";
+  std::ofstream(path) << spec.dump();
+
+  const CliResult first = RunCli("tune '" + path + "' --jobs 2");
+  ASSERT_EQ(first.code, 0) << first.err;
+  const json result = json::parse(ReadText(dir / "tune/tune.json"));
+  EXPECT_EQ(result["format"], "safe-rl-bench tune result 1");
+  const json& evals = result["evaluations"];
+  ASSERT_EQ(evals.size(), 3u);  // max_evaluations, all distinct points
+  EXPECT_EQ(evals[0]["point"], (json{{"algo.lambda", 1.5}, {"algo.nu_max", 2.0}}));  // starts at init
+  for (const json& e : evals) {
+    EXPECT_EQ(e["feasible"].get<bool>(), e["final_cost"].get<double>() <= e["cost_limit"].get<double>());
+    ASSERT_EQ(e["runs"].size(), 2u);
+    for (const json& run : e["runs"]) {
+      EXPECT_TRUE(fs::exists(fs::path(run.get<std::string>()) / "summary.json")) << run;
+      const json config = json::parse(ReadText(fs::path(run.get<std::string>()) / "config.json"));
+      EXPECT_EQ(config["algo"]["config"]["lambda"], e["point"]["algo.lambda"]);
+    }
+  }
+  const auto mtime = fs::last_write_time(fs::path(evals[0]["runs"][0].get<std::string>()) / "summary.json");
+
+  // the same search again: the same points and figures, from the runs on disk
+  const CliResult second = RunCli("tune '" + path + "'");
+  ASSERT_EQ(second.code, 0) << second.err;
+  const json again = json::parse(ReadText(dir / "tune/tune.json"));
+  ASSERT_EQ(again["evaluations"].size(), 3u);
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(again["evaluations"][i]["point"], evals[i]["point"]);
+    EXPECT_EQ(again["evaluations"][i]["final_return"], evals[i]["final_return"]);
+  }
+  EXPECT_EQ(fs::last_write_time(fs::path(evals[0]["runs"][0].get<std::string>()) / "summary.json"), mtime);
+  EXPECT_NE(second.out.find("0 to run or resume, 2 finished"), std::string::npos) << second.out;
+}
+
+TEST(TuneCli, RefusesAnUnknownAlgorithmBeforeTraining) {
+  TempDir dir;
+  json spec = Spec({{"algo", "focopz"}});
+  spec["out"] = dir / "tune";
+  const std::string path = dir / "spec.json";
+  std::ofstream(path) << spec.dump();
+  const CliResult r = RunCli("tune '" + path + "'");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("focopz"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "tune"));
+}
+
+}  // namespace
+}  // namespace srl::testing
