@@ -224,8 +224,8 @@ def compact_ranges(nums):
     return ",".join(out) if out else "none"
 
 
-def collect(paths):
-    """Loads everything under `paths`. Returns (groups, incomplete, corrupt, skipped, warnings)."""
+def load_runs(paths):
+    """Loads every run under `paths`, ungrouped. Returns (runs, incomplete, corrupt, skipped, warnings)."""
     corrupt, warnings, skipped, incomplete = [], [], [], []
     runs = []
     for d in find_run_dirs(paths, skipped):
@@ -236,6 +236,12 @@ def collect(paths):
             incomplete.append(item)
         else:
             skipped.append(item)
+    return runs, incomplete, corrupt, skipped, warnings
+
+
+def collect(paths):
+    """Loads everything under `paths`. Returns (groups, incomplete, corrupt, skipped, warnings)."""
+    runs, incomplete, corrupt, skipped, warnings = load_runs(paths)
     groups = {}
     for r in runs:
         groups.setdefault((r["env"], r["cost_limit"], r["algo"]), []).append(r)
