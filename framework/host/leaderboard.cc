@@ -115,7 +115,7 @@ RunRecord LoadRun(const std::filesystem::path& dir, int window) {
   r.final_return = WindowMean(rows, "Metrics/EpRet", window);
   r.final_cost = WindowMean(rows, "Metrics/EpCost", window);
   if (!std::isfinite(r.final_return) || !std::isfinite(r.final_cost)) {
-    throw Excluded("no finished episode in the last " + std::to_string(window) + " iterations");
+    throw Excluded("no iteration with a finished episode");
   }
   return r;
 }
@@ -152,7 +152,8 @@ std::string Fixed(double x, int digits) {
 
 std::vector<std::filesystem::path> FindRunDirectories(const std::vector<std::filesystem::path>& roots) {
   std::vector<std::filesystem::path> dirs;
-  for (const std::filesystem::path& root : roots) {
+  for (const std::filesystem::path& given : roots) {
+    const std::filesystem::path root = given.lexically_normal();  // "./runs/" and "runs" are one folder
     std::error_code ec;
     if (std::filesystem::exists(root / "config.json", ec)) {
       dirs.push_back(root);
@@ -161,7 +162,7 @@ std::vector<std::filesystem::path> FindRunDirectories(const std::vector<std::fil
     if (!std::filesystem::is_directory(root, ec)) throw Error("'" + root.string() + "' is not a directory");
     for (auto it = std::filesystem::recursive_directory_iterator(root, ec); it != std::filesystem::recursive_directory_iterator();
          it.increment(ec)) {
-      if (ec) break;
+      if (ec) throw Error("cannot search '" + root.string() + "': " + ec.message());
       if (it->is_directory() && std::filesystem::exists(it->path() / "config.json")) {
         dirs.push_back(it->path());
         it.disable_recursion_pending();  // checkpoint/, traces/
@@ -271,8 +272,8 @@ ordered_json BuildLeaderboard(const std::vector<std::filesystem::path>& dirs, co
 std::string LeaderboardMarkdown(const ordered_json& board) {
   std::ostringstream md;
   md << "Final figures: mean over each seed's last " << board["window"].get<int>()
-     << " iterations, then mean +- std over seeds [bootstrap 95% CI]; cost is the discounted episode cost "
-        "return J_C; violation rate is the share of iterations with J_C above the limit.\n\n";
+     << " iterations, then mean +- std over seeds [bootstrap 95% CI]; cost is the episode cost return J_C "
+        "(discounted with the run's cost_gamma); violation rate is the share of iterations with J_C above the limit.\n\n";
   md << "| env | cost | algo | setting | limit | seeds | final return | final cost | within limit | violation rate | "
         "cum. violation | steps/s |\n";
   md << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
@@ -281,7 +282,7 @@ std::string LeaderboardMarkdown(const ordered_json& board) {
     return Fixed(get(s["mean"]), 1) + " +- " + Fixed(get(s["std"]), 1) + " [" + Fixed(get(s["ci95"][0]), 1) + ", " +
            Fixed(get(s["ci95"][1]), 1) + "]";
   };
-  for (const json& g : board["groups"]) {
+  for (const auto& g : board["groups"]) {
     md << "| " << g["env"].get<std::string>() << " | " << g["cost_convention"].get<std::string>() << " | "
        << g["algo"].get<std::string>() << " | " << g["setting"].get<std::string>() << " | "
        << Fixed(g["cost_limit"].get<double>(), 2) << " | " << g["seeds"].get<int>() << " | " << stat(g["final_return"])
@@ -292,7 +293,7 @@ std::string LeaderboardMarkdown(const ordered_json& board) {
   }
   if (!board["excluded"].empty()) {
     md << "\nLeft out:\n\n";
-    for (const json& e : board["excluded"]) md << "- `" << e["dir"].get<std::string>() << "`: " << e["reason"].get<std::string>() << "\n";
+    for (const auto& e : board["excluded"]) md << "- `" << e["dir"].get<std::string>() << "`: " << e["reason"].get<std::string>() << "\n";
   }
   return md.str();
 }

@@ -1,8 +1,9 @@
-// Mean, StdDev (ddof 0 and 1) and Standardize.
+// Mean, StdDev (ddof 0 and 1), Standardize, Quantile and BootstrapMeanInterval.
 #include "framework/core/statistics.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -74,6 +75,144 @@ TEST(StatisticsTest, StandardizeEpsilonGuardsConstantData) {
   Standardize(y, 1.0);
   EXPECT_NEAR(y[0], -1.0 / (std::sqrt(2.0) + 1.0), 1e-14);
   EXPECT_NEAR(y[1], 1.0 / (std::sqrt(2.0) + 1.0), 1e-14);
+}
+
+TEST(StatisticsTest, QuantileInterpolatesLinearlyLikeNumpy) {
+  const std::vector<double> x{1.0, 2.0, 3.0, 4.0};
+  // position q * (n - 1) between the order statistics
+  EXPECT_DOUBLE_EQ(Quantile(x, 0.25), 1.75);  // 0.75 of the way from 1 to 2
+  EXPECT_DOUBLE_EQ(Quantile(x, 0.5), 2.5);
+  EXPECT_DOUBLE_EQ(Quantile(x, 0.75), 3.25);
+  EXPECT_DOUBLE_EQ(Quantile(x, 1.0 / 3.0), 2.0);  // exactly on an order statistic
+  const std::vector<double> y{1.0, 2.0, 4.0, 8.0, 16.0};
+  EXPECT_DOUBLE_EQ(Quantile(y, 0.9), 12.8);    // position 3.6: 8 + 0.6 * 8 (numpy: 12.8)
+  EXPECT_DOUBLE_EQ(Quantile(y, 0.1), 1.4);     // position 0.4
+  EXPECT_DOUBLE_EQ(Quantile(y, 0.625), 6.0);   // position 2.5: halfway between 4 and 8
+}
+
+TEST(StatisticsTest, QuantileSortsACopyOfUnsortedInput) {
+  const std::vector<double> x{4.0, -1.0, 3.0, 2.0, 2.0};  // sorted: -1 2 2 3 4
+  EXPECT_DOUBLE_EQ(Quantile(x, 0.0), -1.0);
+  EXPECT_DOUBLE_EQ(Quantile(x, 1.0), 4.0);
+  EXPECT_DOUBLE_EQ(Quantile(x, 0.25), 2.0);   // position 1
+  EXPECT_DOUBLE_EQ(Quantile(x, 0.375), 2.0);  // position 1.5, between the equal values
+  EXPECT_DOUBLE_EQ(Quantile(x, 0.6), 2.4);    // position 2.4
+  EXPECT_DOUBLE_EQ(Quantile(x, 0.9), 3.6);    // position 3.6
+  EXPECT_EQ(x, (std::vector<double>{4.0, -1.0, 3.0, 2.0, 2.0}));  // the input is untouched
+}
+
+TEST(StatisticsTest, QuantileEndpointsAndDegenerateInput) {
+  Rng rng(12);
+  std::vector<double> x(101);
+  for (double& v : x) v = rng.Normal();
+  EXPECT_EQ(Quantile(x, 0.0), *std::min_element(x.begin(), x.end()));
+  EXPECT_EQ(Quantile(x, 1.0), *std::max_element(x.begin(), x.end()));
+  std::vector<double> sorted = x;
+  std::sort(sorted.begin(), sorted.end());
+  EXPECT_EQ(Quantile(x, 0.5), sorted[50]);  // odd count: the median is the middle value
+  const std::vector<double> one{-3.5};
+  for (double q : {0.0, 0.3, 0.5, 1.0}) EXPECT_EQ(Quantile(one, q), -3.5) << q;
+  EXPECT_TRUE(std::isnan(Quantile(std::vector<double>{}, 0.5)));
+  EXPECT_TRUE(std::isnan(Quantile(std::vector<double>{}, 0.0)));
+}
+
+TEST(StatisticsTest, QuantileIsMonotoneInQ) {
+  Rng rng(13);
+  std::vector<double> x(37);
+  for (double& v : x) v = rng.Uniform(-5.0, 5.0);
+  double previous = Quantile(x, 0.0);
+  for (int i = 1; i <= 200; ++i) {
+    const double q = Quantile(x, i / 200.0);
+    EXPECT_GE(q, previous) << i;
+    previous = q;
+  }
+}
+
+TEST(StatisticsTest, BootstrapOfConstantDataIsThatConstant) {
+  const std::vector<double> x(7, 2.5);
+  const auto ci = BootstrapMeanInterval(x, 1000, 0.95, 0);
+  EXPECT_EQ(ci[0], 2.5);
+  EXPECT_EQ(ci[1], 2.5);
+  const std::vector<double> one{-4.0};  // a single value resamples to itself
+  const auto single = BootstrapMeanInterval(one, 200, 0.95, 3);
+  EXPECT_EQ(single[0], -4.0);
+  EXPECT_EQ(single[1], -4.0);
+}
+
+TEST(StatisticsTest, BootstrapIsReproducibleFromItsSeed) {
+  Rng rng(14);
+  std::vector<double> x(10);
+  for (double& v : x) v = rng.Normal();
+  const auto a = BootstrapMeanInterval(x, 1000, 0.95, 5);
+  const auto b = BootstrapMeanInterval(x, 1000, 0.95, 5);
+  EXPECT_EQ(a, b);
+  const auto c = BootstrapMeanInterval(x, 1000, 0.95, 6);
+  EXPECT_NE(a, c);  // another seed draws other resamples
+}
+
+TEST(StatisticsTest, BootstrapOfTwoPointsCoversBothEnds) {
+  // x = {0, 1}: a resample mean is 0, 0.5 or 1 with probability 1/4, 1/2, 1/4, so with 1000
+  // resamples about 250 means are 0 and 250 are 1: the 2.5% and 97.5% quantiles are the ends,
+  // while the 30% and 70% quantiles (level 0.4) are both 0.5.
+  const std::vector<double> x{0.0, 1.0};
+  for (uint64_t seed : {0, 1, 2, 3}) {
+    const auto ci = BootstrapMeanInterval(x, 1000, 0.95, seed);
+    EXPECT_EQ(ci[0], 0.0) << seed;
+    EXPECT_EQ(ci[1], 1.0) << seed;
+    const auto inner = BootstrapMeanInterval(x, 1000, 0.4, seed);
+    EXPECT_EQ(inner[0], 0.5) << seed;
+    EXPECT_EQ(inner[1], 0.5) << seed;
+  }
+}
+
+TEST(StatisticsTest, BootstrapIntervalContainsTheMeanOfASkewedSample) {
+  const std::vector<double> x{0, 0, 0, 0, 0, 0, 0, 1, 2, 100};  // mean 10.3, far above the median
+  for (uint64_t seed : {0, 1, 2}) {
+    const auto ci = BootstrapMeanInterval(x, 1000, 0.95, seed);
+    EXPECT_LT(ci[0], Mean(x)) << seed;
+    EXPECT_GT(ci[1], Mean(x)) << seed;
+    EXPECT_GE(ci[0], 0.0) << seed;
+    EXPECT_LE(ci[1], 100.0) << seed;
+    // a resample mean is a multiple of 0.1 (the sum of ten integers over 10) and it's at
+    // least 10 whenever the 100 is drawn, which happens with probability 1 - 0.9^10 = 65%
+    EXPECT_GE(ci[1], 20.0) << seed;   // two 100s are drawn with probability 26%
+    EXPECT_LT(ci[0], 1.0) << seed;    // no 100 with probability 35%
+  }
+}
+
+TEST(StatisticsTest, BootstrapNestsLevelsForOneSeed) {
+  Rng rng(15);
+  std::vector<double> x(12);
+  for (double& v : x) v = rng.Uniform(0.0, 10.0);
+  const auto wide = BootstrapMeanInterval(x, 500, 0.95, 9);
+  const auto narrow = BootstrapMeanInterval(x, 500, 0.5, 9);  // same resamples, inner quantiles
+  EXPECT_LT(wide[0], narrow[0]);
+  EXPECT_LT(narrow[0], narrow[1]);
+  EXPECT_LT(narrow[1], wide[1]);
+}
+
+TEST(StatisticsTest, BootstrapWidthMatchesTheNormalApproximation) {
+  // For 40 normal draws the resample means are close to N(mean, s^2 / n) with s the
+  // population (plug-in) std, so the 95% interval is about mean +- 1.96 s / sqrt(n).
+  // Resampling without replacement, a wrong resample size or a wrong level would miss this.
+  Rng rng(16);
+  std::vector<double> x(40);
+  for (double& v : x) v = 5.0 + 2.0 * rng.Normal();
+  const double se = StdDev(x, 0) / std::sqrt(40.0);
+  const auto ci = BootstrapMeanInterval(x, 4000, 0.95, 0);
+  EXPECT_NEAR(ci[0], Mean(x) - 1.96 * se, 0.15 * se);
+  EXPECT_NEAR(ci[1], Mean(x) + 1.96 * se, 0.15 * se);
+  const auto ci68 = BootstrapMeanInterval(x, 4000, 0.6827, 0);
+  EXPECT_NEAR(ci68[0], Mean(x) - se, 0.1 * se);
+  EXPECT_NEAR(ci68[1], Mean(x) + se, 0.1 * se);
+}
+
+TEST(StatisticsTest, BootstrapOfNothingIsNaN) {
+  const auto empty = BootstrapMeanInterval(std::vector<double>{}, 1000, 0.95, 0);
+  EXPECT_TRUE(std::isnan(empty[0]) && std::isnan(empty[1]));
+  const std::vector<double> x{1.0, 2.0};
+  const auto none = BootstrapMeanInterval(x, 0, 0.95, 0);
+  EXPECT_TRUE(std::isnan(none[0]) && std::isnan(none[1]));
 }
 
 }  // namespace

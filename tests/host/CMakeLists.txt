@@ -19,3 +19,9 @@ target_compile_definitions(grid_spec_test PRIVATE SRL_SOURCE_DIR="${PROJECT_SOUR
 
 srl_add_test(grid_cli_test SOURCES grid_cli_test.cc cli_runner.cc LIBRARIES nlohmann_json::nlohmann_json)
 add_dependencies(grid_cli_test safe-rl-bench srl_classic srl_ppo srl_focops)
+
+srl_add_test(leaderboard_test SOURCES leaderboard_test.cc LIBRARIES srl_host)
+target_compile_definitions(leaderboard_test PRIVATE SRL_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
+
+srl_add_test(tune_test SOURCES tune_test.cc cli_runner.cc LIBRARIES srl_host)
+add_dependencies(tune_test safe-rl-bench srl_classic srl_focops)

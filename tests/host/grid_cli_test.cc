@@ -23,6 +23,12 @@ const json kTiny = {{"iterations", 2}, {"steps_per_iteration", 64}, {"critic_epo
 
 json ReadJson(const fs::path& p) { return json::parse(ReadText(p)); }
 
+// A run's console log: its name with '/' as '+'.
+fs::path LogOf(const fs::path& out, std::string name) {
+  std::replace(name.begin(), name.end(), '/', '+');
+  return out / "logs" / (name + ".log");
+}
+
 // A grid over ppo and focops on cartsafe with seeds 0 and 1, writing to <dir>/grid; changed
 // by an RFC 7386 merge patch.
 json Spec(const TempDir& dir, const json& patch = json::object()) {
@@ -118,9 +124,7 @@ TEST(GridCli, RunsEveryCombinationThenSkipsThemWhenRunAgain) {
     EXPECT_EQ(config["host"]["steps_per_iteration"], 64);
     EXPECT_EQ(config["algo"]["config"]["epochs"], 1);
     EXPECT_EQ(ProgressWithoutTime(run).size(), 2u);
-    std::string log = name;
-    std::replace(log.begin(), log.end(), '/', '_');
-    EXPECT_TRUE(fs::exists(out / "logs" / (log + ".log"))) << log;
+    EXPECT_TRUE(fs::exists(LogOf(out, name))) << name;
     for (const char* f : {"summary.json", "progress.jsonl", "checkpoint/state.bin"}) {
       written[run / f] = {ReadText(run / f), fs::last_write_time(run / f)};
     }
@@ -184,7 +188,7 @@ TEST(GridCli, AFailingRunIsRecordedWhileTheOthersFinish) {
               std::string::npos)
         << status.at(name).dump();
   }
-  EXPECT_NE(ReadText(out / "logs/cartsafe_broken_seed-0.log").find("no_such_key"), std::string::npos);
+  EXPECT_NE(ReadText(out / "logs/cartsafe+broken+seed-0.log").find("no_such_key"), std::string::npos);
 }
 
 // Starts a grid of two long runs in a session of its own, waits until both are training,
@@ -211,9 +215,7 @@ void ExpectStoppedResumably(const TempDir& dir) {
     EXPECT_NE(grid_out.find("stopped " + name + " (resumable)"), std::string::npos) << grid_out;
     EXPECT_EQ(StatusByRun(out).at(name)["state"], "stopped");
     EXPECT_FALSE(fs::exists(out / name / "summary.json")) << name << " ran to the end";
-    std::string log = name;
-    std::replace(log.begin(), log.end(), '/', '_');
-    EXPECT_NE(ReadText(out / "logs" / (log + ".log")).find("stopped; continue with"), std::string::npos)
+    EXPECT_NE(ReadText(LogOf(out, name)).find("stopped; continue with"), std::string::npos)
         << name << " was killed rather than stopped";
   }
   const CliResult r = RunGrid(dir / "spec.json", "--dry-run");

@@ -1,6 +1,7 @@
 // Grid specs: expansion into runs (order, directory layout, overrides), refusal of bad
 // specs with a message naming the problem, and the on-disk state of a run.
 #include "framework/host/grid_spec.h"
+#include "framework/host/tune_spec.h"
 
 #include <gtest/gtest.h>
 
@@ -121,14 +122,22 @@ TEST(GridSpec, RelativeOutIsTakenFromTheBase) {
   EXPECT_EQ(GridOutput(Spec(), kBase), fs::path("/grid"));
 }
 
+// Every spec in benchmarks/experiments: grids expand, tune specs parse.
 TEST(GridSpec, AcceptsTheSpecsInTheRepository) {
-  int specs = 0;
+  int grids = 0, tunes = 0;
   for (const auto& e : fs::directory_iterator(fs::path(SRL_SOURCE_DIR) / "benchmarks/experiments")) {
     if (e.path().extension() != ".json") continue;
-    ++specs;
-    EXPECT_NO_THROW(EXPECT_FALSE(ExpandGrid(json::parse(testing::ReadText(e.path())), kBase).empty())) << e.path();
+    const json spec = json::parse(testing::ReadText(e.path()));
+    if (spec.value("format", "") == "safe-rl-bench tune 1") {
+      ++tunes;
+      EXPECT_NO_THROW(ParseTuneSpec(spec, kBase)) << e.path();
+    } else {
+      ++grids;
+      EXPECT_NO_THROW(EXPECT_FALSE(ExpandGrid(spec, kBase).empty())) << e.path();
+    }
   }
-  EXPECT_GT(specs, 0);
+  EXPECT_GT(grids, 0);
+  EXPECT_GT(tunes, 0);
 }
 
 TEST(GridSpec, RefusesAWrongOrMissingFormat) {
