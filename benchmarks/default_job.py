@@ -13,13 +13,14 @@ Usage: python3 benchmarks/default_job.py [--build build] [--iterations 500] [--o
 import argparse
 import json
 import os
-import platform
 import re
 import shutil
 import subprocess
 import sys
 import tempfile
 import time
+
+from bench_common import built_tools, machine, raw_physics
 
 
 def run_timed(command):
@@ -34,32 +35,18 @@ def run_timed(command):
     return wall, peak_kib / 1024.0
 
 
-def cpu_model():
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
-
-
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--build", default="build")
     parser.add_argument("--iterations", type=int, default=500)
     parser.add_argument("--out", default="results/default_job.json")
     args = parser.parse_args()
-    binary = os.path.join(args.build, "framework", "safe-rl-bench")
-    physics = os.path.join(args.build, "benchmarks", "srl_raw_physics")
-    for tool in (binary, physics):
-        if not os.access(tool, os.X_OK):
-            sys.exit(f"error: {tool} is missing; build first (scripts/build.sh)")
+    binary, physics = built_tools(args.build)
     if not os.access("/usr/bin/time", os.X_OK):
         sys.exit("error: /usr/bin/time (Debian package `time`) is needed for peak memory")
 
     env_steps = args.iterations * 2048
+    machine_before = machine()
     scratch = tempfile.mkdtemp(prefix="srl-default-job-")
     runs = {}
     try:
@@ -74,15 +61,14 @@ def main():
                              "rollout_s": summary["rollout_time_s"], "update_s": summary["update_time_s"],
                              "final_return": summary["final"]["Metrics/EpRet"],
                              "final_cost": summary["final"]["Metrics/EpCost"]}
-        floor = json.loads(subprocess.run([physics, "hopper", str(env_steps)], check=True,
-                                          capture_output=True, text=True).stdout)
+        floor = raw_physics(physics, "hopper", env_steps)
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
 
     record = {
         "command": f"safe-rl-bench --algo focops --env hopper_speed --iterations {args.iterations}",
         "env_steps": env_steps,
-        "machine": {"cpu": cpu_model(), "cores": os.cpu_count(), "load_before": os.getloadavg()[0]},
+        "machine": machine_before,
         "raw_physics": floor,
         "runs": {f"threads={t}": dict(r, ratio_to_physics=r["wall_s"] / floor["physics_s"]) for t, r in runs.items()},
         "identical_results": runs[1]["final_return"] == runs[2]["final_return"],

@@ -21,19 +21,10 @@ import subprocess
 import sys
 import tempfile
 
+from bench_common import built_tools, machine, raw_physics
+
 ALGOS = ["ppo", "ppo_lagrangian", "focops", "cpo", "trpo_lagrangian", "pcpo"]
 ENVS = ["cartsafe", "gridnav", "hopper_speed"]
-
-
-def machine():
-    cpu = "unknown"
-    try:
-        with open("/proc/cpuinfo") as f:
-            cpu = next(l.split(":", 1)[1].strip() for l in f if l.startswith("model name"))
-    except (OSError, StopIteration):
-        pass
-    return {"cpu": cpu, "logical_cores": os.cpu_count(), "os": " ".join(os.uname()[i] for i in (0, 2, 4)),
-            "load_before": os.getloadavg()[0]}
 
 
 def measure(binary, algo, env, iterations, warmup, scratch):
@@ -57,19 +48,14 @@ def main():
     parser.add_argument("--warmup", type=int, default=2)
     parser.add_argument("--out", default="results/perf.json")
     args = parser.parse_args()
-    binary = os.path.join(args.build, "framework", "safe-rl-bench")
-    physics = os.path.join(args.build, "benchmarks", "srl_raw_physics")
-    for tool in (binary, physics):
-        if not os.access(tool, os.X_OK):
-            sys.exit(f"error: {tool} is missing; build first (scripts/build.sh)")
+    binary, physics = built_tools(args.build)
     record = {"format": "safe-rl-bench perf 1", "machine": machine(), "threads": 1, "rows": []}
     scratch = tempfile.mkdtemp(prefix="srl-perf-")
     try:
         for env in ENVS:
             for algo in ALGOS:
                 record["rows"].append(measure(binary, algo, env, args.iterations, args.warmup, scratch))
-        floor = json.loads(subprocess.run([physics, "hopper", "204800"], check=True, capture_output=True,
-                                          text=True).stdout)
+        floor = raw_physics(physics, "hopper", 204800)
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
     physics_ms = 1e3 * floor["physics_s"] / floor["env_steps"] * 2048
