@@ -31,3 +31,11 @@ def raw_physics(tool, robot, env_steps):
     """srl_raw_physics's JSON record for `env_steps` environment steps of `robot`."""
     return json.loads(subprocess.run([tool, robot, str(env_steps)], check=True, capture_output=True,
                                      text=True).stdout)
+
+
+def write_json(path, record):
+    """Writes `record` as indented JSON, creating the folder."""
+    os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
+    with open(path, "w") as f:
+        json.dump(record, f, indent=2)
+        f.write("\n")

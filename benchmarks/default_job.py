@@ -20,7 +20,7 @@ import sys
 import tempfile
 import time
 
-from bench_common import built_tools, machine, raw_physics
+from bench_common import built_tools, machine, raw_physics, write_json
 
 
 def run_timed(command):
@@ -73,10 +73,7 @@ def main():
         "runs": {f"threads={t}": dict(r, ratio_to_physics=r["wall_s"] / floor["physics_s"]) for t, r in runs.items()},
         "identical_results": runs[1]["final_return"] == runs[2]["final_return"],
     }
-    os.makedirs(os.path.dirname(args.out) or ".", exist_ok=True)
-    with open(args.out, "w") as f:
-        json.dump(record, f, indent=2)
-        f.write("\n")
+    write_json(args.out, record)
     print(f"raw mj_step physics for {env_steps} env steps: {floor['physics_s']:.1f} s "
           f"({floor['us_per_mj_step']:.2f} us per mj_step)")
     for name, r in record["runs"].items():

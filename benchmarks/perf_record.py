@@ -21,7 +21,7 @@ import subprocess
 import sys
 import tempfile
 
-from bench_common import built_tools, machine, raw_physics
+from bench_common import built_tools, machine, raw_physics, write_json
 
 ALGOS = ["ppo", "ppo_lagrangian", "focops", "cpo", "trpo_lagrangian", "pcpo"]
 ENVS = ["cartsafe", "gridnav", "hopper_speed"]
@@ -63,10 +63,7 @@ def main():
     for row in record["rows"]:
         if row["env"] == "hopper_speed":
             row["ratio_to_raw_physics"] = row["iteration_ms"] / physics_ms
-    os.makedirs(os.path.dirname(args.out) or ".", exist_ok=True)
-    with open(args.out, "w") as f:
-        json.dump(record, f, indent=2)
-        f.write("\n")
+    write_json(args.out, record)
     print(f"Machine: {record['machine']['cpu']}, {record['machine']['logical_cores']} logical cores, "
           f"one thread; medians over {args.iterations - args.warmup} iterations of 2048 steps.\n")
     print("| env | algo | sampling env steps/s | sampling ms | update ms | iteration ms | / raw physics |")
