@@ -7,6 +7,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "checkpoint.h"
 #include "error.h"
@@ -260,6 +261,14 @@ ordered_json BuildLeaderboard(const std::vector<std::filesystem::path>& dirs, co
         {"runs", run_dirs},
     });
   }
+  // readable order: env, convention, algorithm, then limit and setting
+  std::stable_sort(out_groups.begin(), out_groups.end(), [](const ordered_json& a, const ordered_json& b) {
+    const auto key = [](const ordered_json& g) {
+      return std::make_tuple(g["env"].get<std::string>(), g["cost_convention"].get<std::string>(),
+                             g["algo"].get<std::string>(), g["cost_limit"].get<double>(), g["setting"].get<std::string>());
+    };
+    return key(a) < key(b);
+  });
   return {{"format", kFormat},
           {"window", options.window},
           {"bootstrap", {{"resamples", options.resamples}, {"seed", options.bootstrap_seed},
