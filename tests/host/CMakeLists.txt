@@ -25,3 +25,6 @@ target_compile_definitions(leaderboard_test PRIVATE SRL_DOCS_DIR="${PROJECT_SOUR
 
 srl_add_test(tune_test SOURCES tune_test.cc cli_runner.cc LIBRARIES srl_host)
 add_dependencies(tune_test safe-rl-bench srl_classic srl_focops)
+
+srl_add_test(trace_test SOURCES trace_test.cc cli_runner.cc LIBRARIES srl_host)
+add_dependencies(trace_test safe-rl-bench srl_classic srl_ppo)
