@@ -83,6 +83,21 @@ TEST(Pipeline, ThreadCountDoesNotChangeResults) {
   EXPECT_EQ(ProgressWithoutTime(dir / "one"), ProgressWithoutTime(dir / "two"));
 }
 
+// The MuJoCo plugin through the whole pipeline: FOCOPS's Gaussian path on hopper_speed with
+// the indicator cost, the same bits with one thread and with two (critics beside the update).
+TEST(Pipeline, HopperIsDeterministicAcrossThreadCounts) {
+  TempDir dir;
+  const std::string common = "--algo focops --env hopper_speed --set env.cost=indicator --set num_envs=2" + kShort;
+  const CliResult one = RunCli(common + "--set threads=1 --out '" + (dir / "one") + "'");
+  ASSERT_EQ(one.code, 0) << one.err;
+  ASSERT_EQ(RunCli(common + "--set threads=2 --out '" + (dir / "two") + "'").code, 0);
+  EXPECT_EQ(ProgressWithoutTime(dir / "one"), ProgressWithoutTime(dir / "two"));
+  const json summary = ReadJson(dir.path() / "one" / "summary.json");
+  EXPECT_EQ(summary["env_config"]["cost"], "indicator");
+  EXPECT_EQ(summary["cost_limit"], 25.0);
+  EXPECT_EQ(summary["cost_gamma"], 1.0);
+}
+
 TEST(Pipeline, ResumeReproducesAnUninterruptedRun) {
   TempDir dir;
   const std::string args = "--algo ppo --env cartsafe --seed 3 --iterations 6 --set steps_per_iteration=512 "
