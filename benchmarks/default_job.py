@@ -4,9 +4,10 @@
 Runs `safe-rl-bench --algo focops --env hopper_speed` (by default the paper's 500 iterations x
 2048 steps) once with one thread and once with two (the second fits the critics beside the
 policy update; sampling stays one instance, so both runs give identical results), measures
-wall time and peak resident memory of each, then times bare mj_step physics for the same number
-of environment steps (srl_raw_physics) on the same machine, and writes the ratios to
-results/default_job.json.
+wall time and peak resident memory of each, and times bare mj_step physics for the same number
+of environment steps (srl_raw_physics) on the same machine before, between and after the two
+runs: the speed of a shared virtual machine drifts over minutes, so each run is compared with
+the mean of the floors measured just before and just after it. Writes results/default_job.json.
 
 Usage: python3 benchmarks/default_job.py [--build build] [--iterations 500] [--out FILE]
 """
@@ -49,19 +50,23 @@ def main():
     machine_before = machine()
     scratch = tempfile.mkdtemp(prefix="srl-default-job-")
     runs = {}
+    floors = []
     try:
+        floors.append(raw_physics(physics, "hopper", env_steps))
         for threads in (1, 2):
             run_dir = os.path.join(scratch, f"threads-{threads}")
             wall, peak = run_timed([binary, "--algo", "focops", "--env", "hopper_speed",
                                     "--iterations", str(args.iterations), "--set", f"threads={threads}",
                                     "--out", run_dir])
+            floors.append(raw_physics(physics, "hopper", env_steps))
             with open(os.path.join(run_dir, "summary.json")) as f:
                 summary = json.load(f)
+            floor_s = (floors[-2]["physics_s"] + floors[-1]["physics_s"]) / 2
             runs[threads] = {"wall_s": wall, "peak_rss_mib": peak,
                              "rollout_s": summary["rollout_time_s"], "update_s": summary["update_time_s"],
                              "final_return": summary["final"]["Metrics/EpRet"],
-                             "final_cost": summary["final"]["Metrics/EpCost"]}
-        floor = raw_physics(physics, "hopper", env_steps)
+                             "final_cost": summary["final"]["Metrics/EpCost"],
+                             "physics_floor_s": floor_s, "ratio_to_physics": wall / floor_s}
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
 
@@ -69,15 +74,15 @@ def main():
         "command": f"safe-rl-bench --algo focops --env hopper_speed --iterations {args.iterations}",
         "env_steps": env_steps,
         "machine": machine_before,
-        "raw_physics": floor,
-        "runs": {f"threads={t}": dict(r, ratio_to_physics=r["wall_s"] / floor["physics_s"]) for t, r in runs.items()},
+        "raw_physics_before_between_after": floors,
+        "runs": {f"threads={t}": r for t, r in runs.items()},
         "identical_results": runs[1]["final_return"] == runs[2]["final_return"],
     }
     write_json(args.out, record)
-    print(f"raw mj_step physics for {env_steps} env steps: {floor['physics_s']:.1f} s "
-          f"({floor['us_per_mj_step']:.2f} us per mj_step)")
+    print(f"raw mj_step physics for {env_steps} env steps, before, between and after the runs: " +
+          ", ".join(f"{f['physics_s']:.1f} s ({f['us_per_mj_step']:.2f} us per mj_step)" for f in floors))
     for name, r in record["runs"].items():
-        print(f"{name}: wall {r['wall_s']:.1f} s = {r['ratio_to_physics']:.3f} x physics "
+        print(f"{name}: wall {r['wall_s']:.1f} s = {r['ratio_to_physics']:.3f} x the physics around it "
               f"(rollout {r['rollout_s']:.1f} s, update {r['update_s']:.1f} s), peak RSS {r['peak_rss_mib']:.1f} MiB")
     print(f"wrote {args.out}")
 
