@@ -105,6 +105,8 @@ int Train(const TrainArgs& a, const std::vector<std::string>& plugin_dirs, const
     try {
       doc = json::parse(host::ReadFile(paths.config()));
       json user = doc.at("host");
+      // runs started before critic_schedule existed fitted their critics on a fixed schedule
+      if (!user.contains("critic_schedule")) user["critic_schedule"] = "fixed";
       user["algo"] = doc.at("algo").at("config");
       user["env"] = doc.at("env").at("config");
       host::RunSetup setup = host::ResolveRunSetup(registry, doc.at("algo").at("name"), doc.at("env").at("name"), user);

@@ -10,11 +10,28 @@ namespace {
 
 constexpr const char* kFormat = "safe-rl-bench grid 1";
 
-// An axis entry: "name" or {"name": ..., "label": ..., "set": {...}}; settings need a label.
+// An axis entry: "name" or {"name": ..., "label": ..., "set": {...}, "seeds": [...]};
+// settings need a label. Seeds of an entry replace the spec's for its runs.
 struct AxisEntry {
   std::string name, label;
   nlohmann::json set = nlohmann::json::object();
+  std::vector<uint64_t> seeds;  // empty: the spec's
 };
+
+// A non-empty list of distinct non-negative integer seeds; `what` names it in errors.
+std::vector<uint64_t> ReadSeeds(const nlohmann::json& list, const std::string& what) {
+  if (!list.is_array() || list.empty()) throw Error(what + " must be a non-empty array of non-negative integers");
+  std::vector<uint64_t> seeds;
+  std::set<uint64_t> seen;
+  for (const nlohmann::json& s : list) {
+    if (!s.is_number_integer() || (!s.is_number_unsigned() && s.get<int64_t>() < 0)) {
+      throw Error("grid spec: seed " + s.dump() + " is not a non-negative integer");
+    }
+    if (!seen.insert(s.get<uint64_t>()).second) throw Error("grid spec: seed " + s.dump() + " is listed twice");
+    seeds.push_back(s.get<uint64_t>());
+  }
+  return seeds;
+}
 
 bool SafeLabel(const std::string& label) {
   if (label.empty() || label == "." || label == "..") return false;
@@ -41,7 +58,9 @@ std::vector<AxisEntry> ReadAxis(const nlohmann::json& spec, const char* key, boo
       e.name = e.label = item.get<std::string>();
     } else if (item.is_object()) {
       for (const auto& [k, v] : item.items()) {
-        if (k != "name" && k != "label" && k != "set") throw Error(where + " has unknown key \"" + k + "\"");
+        if (k != "name" && k != "label" && k != "set" && k != "seeds") {
+          throw Error(where + " has unknown key \"" + k + "\"");
+        }
       }
       if (named) {
         if (!item.contains("name") || !item["name"].is_string()) throw Error(where + " needs a string \"name\"");
@@ -54,6 +73,7 @@ std::vector<AxisEntry> ReadAxis(const nlohmann::json& spec, const char* key, boo
         e.set = item["set"];
         if (e.set.contains("seed")) throw Error(where + ": \"seed\" comes from \"seeds\", not \"set\"");
       }
+      if (item.contains("seeds")) e.seeds = ReadSeeds(item["seeds"], where + ": \"seeds\"");
     } else {
       throw Error(where + (named ? " must be a name or an object" : " must be an object with a label"));
     }
@@ -84,18 +104,8 @@ std::vector<GridRun> ExpandGrid(const nlohmann::json& spec, const std::filesyste
     static const std::set<std::string> known{"format", "out", "description", "seeds", "set", "envs", "algos", "settings"};
     if (!known.count(k)) throw Error("grid spec has unknown key \"" + k + "\"");
   }
-  if (!spec.contains("seeds") || !spec["seeds"].is_array() || spec["seeds"].empty()) {
-    throw Error("grid spec: \"seeds\" must be a non-empty array of non-negative integers");
-  }
-  std::vector<uint64_t> seeds;
-  std::set<uint64_t> seen;
-  for (const nlohmann::json& s : spec["seeds"]) {
-    if (!s.is_number_integer() || (!s.is_number_unsigned() && s.get<int64_t>() < 0)) {
-      throw Error("grid spec: seed " + s.dump() + " is not a non-negative integer");
-    }
-    if (!seen.insert(s.get<uint64_t>()).second) throw Error("grid spec: seed " + s.dump() + " is listed twice");
-    seeds.push_back(s.get<uint64_t>());
-  }
+  if (!spec.contains("seeds")) throw Error("grid spec: \"seeds\" must be a non-empty array of non-negative integers");
+  const std::vector<uint64_t> seeds = ReadSeeds(spec["seeds"], "grid spec: \"seeds\"");
   const nlohmann::json common = spec.value("set", nlohmann::json::object());
   if (!common.is_object()) throw Error("grid spec: \"set\" must be an object of --set keys");
   for (const char* reserved : {"seed"}) {
@@ -106,7 +116,12 @@ std::vector<GridRun> ExpandGrid(const nlohmann::json& spec, const std::filesyste
   for (const AxisEntry& env : ReadAxis(spec, "envs", true, true)) {
     for (const AxisEntry& setting : ReadAxis(spec, "settings", false, false)) {
       for (const AxisEntry& algo : ReadAxis(spec, "algos", true, true)) {
-        for (uint64_t seed : seeds) {
+        // the innermost axis entry with seeds of its own decides
+        const std::vector<uint64_t>& run_seeds = !algo.seeds.empty()      ? algo.seeds
+                                                 : !setting.seeds.empty() ? setting.seeds
+                                                 : !env.seeds.empty()     ? env.seeds
+                                                                          : seeds;
+        for (uint64_t seed : run_seeds) {
           GridRun run;
           run.algo = algo.name;
           run.env = env.name;

@@ -24,7 +24,8 @@ const nlohmann::json& HostSchema() {
     "policy_lr": {"type": "number", "default": 0.0003, "min": 0, "doc": "Adam learning rate of the policy service's optimizer"},
     "critic_lr": {"type": "number", "default": 0.0003, "min": 0, "doc": "Adam learning rate of both critics"},
     "lr_decay": {"type": "boolean", "default": true, "doc": "decay learning rates linearly to 0 over the run"},
-    "critic_epochs": {"type": "integer", "default": 10, "min": 0, "doc": "passes over the batch per critic fit"},
+    "critic_epochs": {"type": "integer", "default": 10, "min": 0, "doc": "passes over the batch per critic fit (with critic_schedule policy_epochs: for algorithms that report no epoch count)"},
+    "critic_schedule": {"type": "string", "default": "policy_epochs", "choices": ["policy_epochs", "fixed"], "doc": "policy_epochs: after the update, as many passes as the algorithm's epochs stat (stops with its KL early stop, as the FOCOPS reference does); fixed: critic_epochs passes, beside the update when threads >= 2"},
     "critic_minibatch_size": {"type": "integer", "default": 64, "min": 1, "doc": "samples per critic step"},
     "critic_l2": {"type": "number", "default": 0.001, "min": 0, "doc": "L2 penalty on critic parameters"},
     "score_window": {"type": "integer", "default": 100, "min": 1, "doc": "finished episodes in the logged return/cost window"},
@@ -55,6 +56,7 @@ HostConfig HostConfig::FromJson(const nlohmann::json& c, double env_cost_limit, 
   h.critic_lr = c.at("critic_lr");
   h.lr_decay = c.at("lr_decay");
   h.critic_epochs = c.at("critic_epochs");
+  h.critic_follows_policy = c.at("critic_schedule") == "policy_epochs";
   h.critic_minibatch_size = c.at("critic_minibatch_size");
   h.critic_l2 = c.at("critic_l2");
   h.score_window = c.at("score_window");

@@ -33,6 +33,7 @@ struct HostConfig {
   double critic_lr;
   bool lr_decay;
   int critic_epochs;
+  bool critic_follows_policy;  // critic_schedule "policy_epochs"
   int critic_minibatch_size;
   double critic_l2;
   int score_window;

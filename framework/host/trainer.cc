@@ -82,6 +82,16 @@ void GetInto(ByteReader& r, Vector& target) {
   target.assign(values.begin(), values.end());
 }
 
+// Passes the policy update made, from the algorithm's "epochs" stat; `otherwise` for an
+// algorithm that reports none (a single trust-region step).
+int PolicyEpochs(const nlohmann::json& stats, int otherwise) {
+  const auto it = stats.find("epochs");
+  if (it == stats.end() || !it->is_number_integer()) return otherwise;
+  const int64_t epochs = it->get<int64_t>();
+  if (epochs < 0 || epochs > 1000000) throw Error("the algorithm reported " + std::to_string(epochs) + " epochs");
+  return static_cast<int>(epochs);
+}
+
 }  // namespace
 
 Trainer::Trainer(const RunSetup& setup, RunPaths paths)
@@ -175,14 +185,14 @@ void Trainer::Advantages(const AlignedVector<NetScalar>& params, const std::vect
 }
 
 double Trainer::FitCritic(AlignedVector<NetScalar>& params, Adam<NetScalar>& optimizer,
-                          const std::vector<double>& targets, double lr) {
+                          const std::vector<double>& targets, int epochs, double lr) {
   const int64_t n = config_.steps_per_iteration;
   const int64_t mb = config_.critic_minibatch_size;
   const auto l2 = static_cast<NetScalar>(config_.critic_l2);
   std::vector<int64_t> order(n);
   AlignedVector<NetScalar> grad(params.size());
   NetMatrix x, dout;
-  for (int epoch = 0; epoch < config_.critic_epochs; ++epoch) {
+  for (int epoch = 0; epoch < epochs; ++epoch) {
     std::iota(order.begin(), order.end(), int64_t{0});
     for (int64_t i = n - 1; i > 0; --i) std::swap(order[i], order[critic_rng_.Below(i + 1)]);
     for (int64_t start = 0; start < n; start += mb) {
@@ -237,18 +247,22 @@ void Trainer::Iterate() {
   const double lr_scale = config_.lr_decay
       ? std::max(1.0 - static_cast<double>(iteration_) / static_cast<double>(config_.iterations), 0.0)
       : 1.0;
-  // The critics and the policy update are independent given the advantages, so with a second
-  // thread the critics are fitted beside the update; either way the results are the same.
+  // The critics and the policy update are independent given the advantages. With a fixed
+  // schedule and a second thread the critics are fitted beside the update (the results are
+  // the same either way); following the policy's epochs, they are fitted after it.
   double value_loss = 0.0, cost_value_loss = 0.0;
-  const auto fit_critics = [&] {
-    value_loss = FitCritic(value_params_, value_optimizer_, returns, config_.critic_lr * lr_scale);
-    cost_value_loss = FitCritic(cost_value_params_, cost_value_optimizer_, cost_returns, config_.critic_lr * lr_scale);
+  const auto fit_critics = [&](int epochs) {
+    value_loss = FitCritic(value_params_, value_optimizer_, returns, epochs, config_.critic_lr * lr_scale);
+    cost_value_loss = FitCritic(cost_value_params_, cost_value_optimizer_, cost_returns, epochs,
+                                config_.critic_lr * lr_scale);
   };
   std::future<void> critics;
-  if (config_.threads > 1) {
-    critics = std::async(std::launch::async, fit_critics);
-  } else {
-    fit_critics();
+  if (!config_.critic_follows_policy) {
+    if (config_.threads > 1) {
+      critics = std::async(std::launch::async, fit_critics, config_.critic_epochs);
+    } else {
+      fit_critics(config_.critic_epochs);
+    }
   }
 
   server_.Bind(PolicyBatch<NetScalar>{&rollout_.obs, &rollout_.actions, &rollout_.outputs, rollout_.log_std},
@@ -277,6 +291,7 @@ void Trainer::Iterate() {
     throw;
   }
   if (critics.valid()) critics.get();
+  if (config_.critic_follows_policy) fit_critics(PolicyEpochs(stats, config_.critic_epochs));
   double kl = 0.0, entropy = 0.0;
   server_.BatchMeans(kl, entropy);
   const auto t2 = Clock::now();

@@ -58,9 +58,10 @@ class Trainer {
 
  private:
   void Iterate();
-  // Fits one critic to `targets` on the batch; returns its final mean squared error.
+  // Fits one critic to `targets` with `epochs` passes over the batch; returns its final mean
+  // squared error.
   double FitCritic(AlignedVector<NetScalar>& params, Adam<NetScalar>& optimizer,
-                   const std::vector<double>& targets, double lr);
+                   const std::vector<double>& targets, int epochs, double lr);
   // Reward or cost advantages and targets over the batch's per-instance segments.
   void Advantages(const AlignedVector<NetScalar>& params, const std::vector<double>& signal, double gamma,
                   std::vector<double>& advantages, std::vector<double>& targets);

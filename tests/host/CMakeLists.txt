@@ -8,7 +8,7 @@ srl_add_test(cli_test SOURCES cli_test.cc cli_runner.cc LIBRARIES srl::sdk)
 add_dependencies(cli_test safe-rl-bench srl_classic srl_ppo test_bad_env test_wrong_major test_older_minor)
 
 srl_add_test(pipeline_test SOURCES pipeline_test.cc cli_runner.cc LIBRARIES nlohmann_json::nlohmann_json)
-add_dependencies(pipeline_test safe-rl-bench srl_classic srl_ppo srl_focops srl_mujoco)
+add_dependencies(pipeline_test safe-rl-bench srl_classic srl_ppo srl_focops srl_cpo srl_mujoco)
 
 srl_add_test(learning_test SOURCES learning_test.cc cli_runner.cc LIBRARIES nlohmann_json::nlohmann_json)
 add_dependencies(learning_test safe-rl-bench srl_classic srl_ppo srl_ppo_lagrangian srl_focops srl_cpo

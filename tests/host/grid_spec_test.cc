@@ -81,6 +81,20 @@ TEST(GridSpec, LayoutWithoutSettings) {
   EXPECT_TRUE(runs[0].sets.empty());
 }
 
+TEST(GridSpec, EntrySeedsReplaceTheSpecSeeds) {
+  const std::vector<GridRun> runs = ExpandGrid(
+      Spec({{"seeds", {0, 1, 2}},
+            {"envs", {{{"name", "cartsafe"}, {"seeds", {5}}}, "gridnav"}},
+            {"algos", {"ppo", {{"name", "focops"}, {"seeds", {8, 9}}}}}}),
+      kBase);
+  std::vector<std::string> names;
+  for (const GridRun& r : runs) names.push_back(r.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"cartsafe/ppo/seed-5", "cartsafe/focops/seed-8", "cartsafe/focops/seed-9",
+                                             "gridnav/ppo/seed-0", "gridnav/ppo/seed-1", "gridnav/ppo/seed-2",
+                                             "gridnav/focops/seed-8", "gridnav/focops/seed-9"}));
+  EXPECT_EQ(runs[2].seed, 9u);
+}
+
 TEST(GridSpec, LayoutWithSettings) {
   const std::vector<GridRun> runs = ExpandGrid(Spec({{"settings", {{{"label", "gamma=0.9"}, {"set", {{"gamma", 0.9}}}}}}}), kBase);
   ASSERT_EQ(runs.size(), 1u);
@@ -161,6 +175,8 @@ TEST(GridSpec, RefusesBadSeeds) {
   ExpectRefused(Spec({{"seeds", {1.5}}}), {"seed 1.5 is not a non-negative integer"});
   ExpectRefused(Spec({{"seeds", {"2"}}}), {"seed \"2\" is not a non-negative integer"});
   ExpectRefused(Spec({{"seeds", {1, 2, 1}}}), {"seed 1", "twice"});  // both would share one directory
+  ExpectRefused(Spec({{"algos", {{{"name", "ppo"}, {"seeds", json::array()}}}}}), {"algos[0]: \"seeds\" must be a non-empty"});
+  ExpectRefused(Spec({{"algos", {{{"name", "ppo"}, {"seeds", {4, 4}}}}}}), {"seed 4", "twice"});
 }
 
 TEST(GridSpec, RefusesUnknownKeys) {

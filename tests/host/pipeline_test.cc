@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "cli_runner.h"
 
@@ -126,6 +127,51 @@ TEST(Pipeline, ResumeReproducesAnUninterruptedRun) {
   EXPECT_EQ(SummaryWithoutTime(whole), SummaryWithoutTime(parts));
 }
 
+// The "Algo/epochs" column of every progress row.
+std::vector<int> EpochsColumn(const fs::path& run) {
+  std::vector<int> epochs;
+  std::istringstream in(ReadText(run / "progress.jsonl"));
+  for (std::string line; std::getline(in, line);) epochs.push_back(json::parse(line)["Algo/epochs"].get<int>());
+  return epochs;
+}
+
+// critic_schedule policy_epochs fits the critics for the passes the policy update made:
+// with no early stop that is algo.epochs, the same as a fixed schedule of that many passes.
+TEST(Pipeline, CriticsFollowThePolicyEpochs) {
+  TempDir dir;
+  const std::string run = " --algo ppo --env cartsafe --iterations 3 --set steps_per_iteration=512 "
+                          "--set algo.epochs=3 --set algo.target_kl=1000 ";
+  ASSERT_EQ(RunCli(run + "--out '" + (dir / "follow") + "'").code, 0);
+  ASSERT_EQ(RunCli(run + "--set critic_schedule=fixed --set critic_epochs=3 --out '" + (dir / "fixed3") + "'").code, 0);
+  ASSERT_EQ(RunCli(run + "--set critic_schedule=fixed --set critic_epochs=4 --out '" + (dir / "fixed4") + "'").code, 0);
+  EXPECT_EQ(EpochsColumn(dir / "follow"), (std::vector<int>{3, 3, 3}));
+  EXPECT_EQ(ProgressWithoutTime(dir / "follow"), ProgressWithoutTime(dir / "fixed3"));
+  EXPECT_NE(ProgressWithoutTime(dir / "follow"), ProgressWithoutTime(dir / "fixed4"));
+}
+
+// FOCOPS's KL early stop cuts the critics' passes too (the reference code's single loop).
+TEST(Pipeline, FocopsEarlyStopCutsTheCriticPasses) {
+  TempDir dir;
+  const std::string run = " --algo focops --env cartsafe --iterations 3 --set steps_per_iteration=512 "
+                          "--set algo.delta=0.0001 ";
+  ASSERT_EQ(RunCli(run + "--out '" + (dir / "follow") + "'").code, 0);
+  ASSERT_EQ(RunCli(run + "--set critic_schedule=fixed --out '" + (dir / "fixed") + "'").code, 0);
+  ASSERT_LT(EpochsColumn(dir / "follow").front(), 10);
+  const auto loss = [&](const char* run_name) {
+    return json::parse(ProgressWithoutTime(dir / run_name).front())["Loss/Value"].get<double>();
+  };
+  EXPECT_GT(loss("follow"), loss("fixed"));  // fewer passes fit the first batch's targets less
+}
+
+// An algorithm with no epoch count (one trust-region step) gets critic_epochs passes.
+TEST(Pipeline, CriticsOfATrustRegionStepTakeCriticEpochs) {
+  TempDir dir;
+  const std::string run = " --algo cpo --env cartsafe --iterations 2 --set steps_per_iteration=512 --set critic_epochs=3 ";
+  ASSERT_EQ(RunCli(run + "--out '" + (dir / "follow") + "'").code, 0);
+  ASSERT_EQ(RunCli(run + "--set critic_schedule=fixed --out '" + (dir / "fixed") + "'").code, 0);
+  EXPECT_EQ(ProgressWithoutTime(dir / "follow"), ProgressWithoutTime(dir / "fixed"));
+}
+
 // Final window return of a run (mean over the last 100 finished episodes).
 double FinalReturn(const fs::path& run) {
   return ReadJson(run / "summary.json")["final"]["Metrics/EpRet"].get<double>();
@@ -134,7 +180,7 @@ double FinalReturn(const fs::path& run) {
 TEST(Pipeline, PpoLearnsCartSafe) {
   TempDir dir;
   // the initial policy (learning rate 0) is the near-uniform random baseline
-  ASSERT_EQ(RunCli("--algo ppo --env cartsafe --seed 1 --iterations 5 --set policy_lr=0 --set critic_epochs=0 --out '" +
+  ASSERT_EQ(RunCli("--algo ppo --env cartsafe --seed 1 --iterations 5 --set policy_lr=0 --set critic_schedule=fixed --set critic_epochs=0 --out '" +
                    (dir / "random") + "'").code, 0);
   const CliResult r = RunCli("--algo ppo --env cartsafe --seed 1 --iterations 25 --out '" + (dir / "ppo") + "'");
   ASSERT_EQ(r.code, 0) << r.err;

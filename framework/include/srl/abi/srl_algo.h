@@ -74,7 +74,9 @@ typedef struct srl_algo_api {
   /* Destroys an instance; NULL is ignored. */
   void (*destroy)(srl_algo* algo);
   /* Updates the policy for one iteration and writes a JSON object of named numeric
-   * statistics (e.g. {"epochs": 7, "nu": 0.3}) into `stats`. */
+   * statistics (e.g. {"epochs": 7, "nu": 0.3}) into `stats`. One key is read by the host:
+   * an integer "epochs", the passes over the batch the update made, which the critics
+   * repeat under the host's critic_schedule "policy_epochs" (omit it for a single step). */
   srl_status (*update)(srl_algo* algo, const srl_batch* batch, const srl_policy_service* policy,
                        srl_buffer* stats, srl_error* err);
   /* Serializes the instance's own state (multipliers, counters) into `out`. */
