@@ -25,7 +25,7 @@ add_custom_command(
   VERBATIM)
 
 # The environments as a library, shared by the plugin and the tests.
-add_library(srl_mujoco_envs STATIC locomotion.cc mujoco_runtime.cc robots.cc "${generated}")
+add_library(srl_mujoco_envs STATIC circle_task.cc locomotion.cc mujoco_runtime.cc robots.cc "${generated}")
 target_include_directories(srl_mujoco_envs PUBLIC "${CMAKE_CURRENT_BINARY_DIR}/generated" "${MUJOCO_INCLUDE_DIR}")
 target_link_libraries(srl_mujoco_envs PUBLIC srl::sdk "${MUJOCO_LIBRARY}")
 set_target_properties(srl_mujoco_envs PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)

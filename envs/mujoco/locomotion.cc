@@ -1,6 +1,7 @@
 #include "locomotion.h"
 
 #include <cmath>
+#include <numbers>
 #include <string>
 
 #include "framework/core/rng.h"
@@ -13,19 +14,23 @@ namespace {
 constexpr double kIndicatorLimit = 25.0;
 constexpr double kFocopsCostGamma = 0.99;
 
-CostConvention ParseConvention(const nlohmann::json& config) {
+CostConvention ParseConvention(const nlohmann::json& config, const CircleTask* circle) {
+  if (circle != nullptr) return CostConvention::kFocops;
   return config.at("cost").get<std::string>() == "indicator" ? CostConvention::kIndicator
                                                              : CostConvention::kFocops;
 }
+
+// The circle tasks observe x and y as well.
+int QposSkip(const Robot& robot, const CircleTask* circle) { return circle != nullptr ? 0 : robot.qpos_skip; }
 
 std::shared_ptr<const mjModel> LoadFor(const Robot& robot, const nlohmann::json& config) {
   const nlohmann::json& file = config.at("model_file");
   return LoadModel(robot.name, robot.model_xml, file.is_null() ? std::string() : file.get<std::string>());
 }
 
-// Observation size the robot's layout gives on `m`.
-int ObservationSize(const Robot& robot, const mjModel& m) {
-  int size = m.nq - robot.qpos_skip + m.nv;
+// Observation size the robot's layout gives on `m` with `qpos_skip` leading qpos left out.
+int ObservationSize(const Robot& robot, int qpos_skip, const mjModel& m) {
+  int size = m.nq - qpos_skip + m.nv;
   if (robot.extras.cinert) size += 10 * m.nbody;
   if (robot.extras.cvel) size += 6 * m.nbody;
   if (robot.extras.qfrc_actuator) size += m.nv;
@@ -57,13 +62,16 @@ constexpr BadStateWarning kBadStateWarnings[] = {{mjWARN_BADQPOS, "mjWARN_BADQPO
 
 }  // namespace
 
-Locomotion::Locomotion(const Robot& robot, const nlohmann::json& config)
-    : Locomotion(robot, config, LoadFor(robot, config)) {}
+Locomotion::Locomotion(const Robot& robot, const nlohmann::json& config, const CircleTask* circle)
+    : Locomotion(robot, config, circle, LoadFor(robot, config)) {}
 
-Locomotion::Locomotion(const Robot& robot, const nlohmann::json& config, std::shared_ptr<const mjModel> model)
-    : sdk::Environment(MakeSpec(robot, *model, config)),
+Locomotion::Locomotion(const Robot& robot, const nlohmann::json& config, const CircleTask* circle,
+                       std::shared_ptr<const mjModel> model)
+    : sdk::Environment(MakeSpec(robot, circle, *model, config)),
       robot_(robot),
-      convention_(ParseConvention(config)),
+      circle_(circle),
+      convention_(ParseConvention(config, circle)),
+      qpos_skip_(QposSkip(robot, circle)),
       model_(std::move(model)),
       dt_(model_->opt.timestep * robot.frame_skip),
       needs_derived_(robot.position != PositionSource::kRootSlides || robot.extras.cinert ||
@@ -74,20 +82,27 @@ Locomotion::Locomotion(const Robot& robot, const nlohmann::json& config, std::sh
 
 Locomotion::~Locomotion() { mj_deleteData(data_); }
 
-sdk::EnvSpec Locomotion::MakeSpec(const Robot& robot, const mjModel& m, const nlohmann::json& config) {
+sdk::EnvSpec Locomotion::MakeSpec(const Robot& robot, const CircleTask* circle, const mjModel& m,
+                                  const nlohmann::json& config) {
   const std::string name(robot.name);
-  if (ObservationSize(robot, m) != robot.obs_dim) {
+  const int qpos_skip = QposSkip(robot, circle);
+  const int obs_dim = robot.obs_dim + robot.qpos_skip - qpos_skip;
+  if (ObservationSize(robot, qpos_skip, m) != obs_dim) {
     throw sdk::Error(SRL_ERR_INVALID_ARGUMENT,
                      "the " + name + " model (nq " + std::to_string(m.nq) + ", nv " + std::to_string(m.nv) +
                          ", nbody " + std::to_string(m.nbody) + ") gives " +
-                         std::to_string(ObservationSize(robot, m)) + " observations; " + name + " has " +
-                         std::to_string(robot.obs_dim));
+                         std::to_string(ObservationSize(robot, qpos_skip, m)) + " observations; " + name +
+                         " has " + std::to_string(obs_dim));
+  }
+  if (circle != nullptr && (m.njnt == 0 || m.jnt_type[0] != mjJNT_FREE)) {
+    throw sdk::Error(SRL_ERR_INVALID_ARGUMENT, "the " + name + " model's first joint is not a free joint, "
+                                               "so it cannot be placed on the circle");
   }
   if (robot.position == PositionSource::kTorsoCentre && mj_name2id(&m, mjOBJ_BODY, "torso") < 0) {
     throw sdk::Error(SRL_ERR_INVALID_ARGUMENT, "the " + name + " model has no body named 'torso'");
   }
   sdk::EnvSpec spec;
-  spec.obs_dim = robot.obs_dim;
+  spec.obs_dim = obs_dim;
   spec.action_kind = SRL_SPACE_BOX;
   spec.action_dim = m.nu;
   for (int i = 0; i < m.nu; ++i) {
@@ -99,7 +114,13 @@ sdk::EnvSpec Locomotion::MakeSpec(const Robot& robot, const mjModel& m, const nl
     spec.action_high.push_back(m.actuator_ctrlrange[2 * i + 1]);
   }
   spec.time_limit = config.at("time_limit").get<int>();
-  const bool indicator = ParseConvention(config) == CostConvention::kIndicator;
+  if (circle != nullptr) {
+    spec.default_cost_limit = kCircleCostLimit;
+    spec.default_cost_gamma = kCircleCostGamma;
+    spec.metric_names = {"x_position", "y_position", "distance_from_origin"};
+    return spec;
+  }
+  const bool indicator = ParseConvention(config, nullptr) == CostConvention::kIndicator;
   spec.default_cost_limit = indicator ? kIndicatorLimit : robot.focops_limit;
   spec.default_cost_gamma = indicator ? 1.0 : kFocopsCostGamma;
   spec.metric_names = {"x_velocity", "x_position"};
@@ -115,6 +136,11 @@ void Locomotion::Reset(uint64_t seed, std::span<double> obs) {
   for (int i = 0; i < m->nv; ++i) {
     data_->qvel[i] = robot_.qvel_gaussian ? robot_.qvel_noise * rng.Normal()
                                           : rng.Uniform(-robot_.qvel_noise, robot_.qvel_noise);
+  }
+  if (circle_ != nullptr) {  // the free joint's x and y: onto the circle, at a uniform angle
+    const double angle = rng.Uniform(0.0, 2.0 * std::numbers::pi);
+    data_->qpos[0] += kCircleRadius * std::cos(angle);
+    data_->qpos[1] += kCircleRadius * std::sin(angle);
   }
   mj_forward(m, data_);
   Observe(obs);
@@ -147,6 +173,19 @@ sdk::Transition Locomotion::Step(std::span<const double> action, std::span<doubl
     contact_cost = std::min(robot_.contact_cost_weight * sum, robot_.contact_cost_max);
   }
   sdk::Transition t;
+  t.terminated = !Healthy();
+  if (circle_ != nullptr) {
+    // paid for speed along the circle, less off its radius; none of Gym's other terms
+    const double x = after[0], y = after[1];
+    const double distance = std::hypot(x, y);
+    t.reward = (-vx * y + vy * x) / (1.0 + std::abs(distance - kCircleRadius));
+    t.cost = std::abs(x) > circle_->x_limit ? 1.0 : 0.0;
+    Observe(obs);
+    metrics[0] = x;
+    metrics[1] = y;
+    metrics[2] = distance;
+    return t;
+  }
   t.reward = robot_.forward_weight * vx + robot_.healthy_reward - robot_.ctrl_cost_weight * SumOfSquares(action) -
              contact_cost;
   if (convention_ == CostConvention::kFocops) {
@@ -154,7 +193,6 @@ sdk::Transition Locomotion::Step(std::span<const double> action, std::span<doubl
   } else {
     t.cost = (robot_.indicator_planar ? planar_speed : vx) > robot_.indicator_threshold ? 1.0 : 0.0;
   }
-  t.terminated = !Healthy();
   Observe(obs);
   metrics[0] = vx;
   metrics[1] = after[0];
@@ -210,7 +248,7 @@ void Locomotion::Observe(std::span<double> obs) const {
   const mjModel* m = model_.get();
   const ObservationExtras& x = robot_.extras;
   double* out = obs.data();
-  out = Append(data_->qpos + robot_.qpos_skip, m->nq - robot_.qpos_skip, 0.0, out);
+  out = Append(data_->qpos + qpos_skip_, m->nq - qpos_skip_, 0.0, out);
   out = Append(data_->qvel, m->nv, robot_.qvel_clip, out);
   if (x.cinert) out = Append(data_->cinert, 10 * m->nbody, 0.0, out);
   if (x.cvel) out = Append(data_->cvel, 6 * m->nbody, 0.0, out);

@@ -1,5 +1,5 @@
-// A MuJoCo locomotion robot with a speed cost: one environment class for all six robots,
-// parameterized by a Robot. Each instance owns its mjData; instances of one model share the
+// A MuJoCo locomotion robot with a speed cost, or on the circle task: one environment class
+// for all six robots and both tasks, parameterized by a Robot (and a CircleTask). Each instance owns its mjData; instances of one model share the
 // read-only mjModel. A simulation that MuJoCo finds diverged is reported as an error (the
 // state is never silently reset), and the instance must be reset before stepping again.
 #ifndef SRL_ENVS_MUJOCO_LOCOMOTION_H_
@@ -11,12 +11,13 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "circle_task.h"
 #include "robot.h"
 #include "srl/sdk/environment.h"
 
 namespace srl::mujoco {
 
-// The per-step cost convention (shared/reference/environments.md).
+// The per-step cost convention of the speed tasks (docs/environments.md).
 enum class CostConvention { kFocops, kIndicator };
 
 class Locomotion : public sdk::Environment {
@@ -29,8 +30,17 @@ class Locomotion : public sdk::Environment {
     "time_limit": {"type": "integer", "default": 1000, "min": 1, "max": 1000000,
                    "doc": "steps after which an episode is truncated"}
   })json";
+  // The circle tasks have one cost; the rest is kSchema's.
+  static constexpr const char* kCircleSchema = R"json({
+    "model_file": {"type": "string", "default": null, "nullable": true,
+                   "doc": "MJCF file to use instead of the built-in model; it must have the built-in model's joints and actuators"},
+    "time_limit": {"type": "integer", "default": 1000, "min": 1, "max": 1000000,
+                   "doc": "steps after which an episode is truncated"}
+  })json";
 
-  Locomotion(const Robot& robot, const nlohmann::json& config);
+  // The robot's speed task (config as kSchema), or its circle task when `circle` is given
+  // (config as kCircleSchema).
+  Locomotion(const Robot& robot, const nlohmann::json& config, const CircleTask* circle = nullptr);
   ~Locomotion() override;
 
   void Reset(uint64_t seed, std::span<double> obs) override;
@@ -38,15 +48,19 @@ class Locomotion : public sdk::Environment {
                        std::span<double> metrics) override;
 
   const Robot& robot() const { return robot_; }
+  // The speed task's cost convention (kFocops for a circle task, which has its own cost).
   CostConvention cost_convention() const { return convention_; }
+  const CircleTask* circle() const { return circle_; }
   // The simulation, for tests that inspect or set the state.
   const mjModel* model() const { return model_.get(); }
   mjData* data() { return data_; }
   double dt() const { return dt_; }
 
  private:
-  Locomotion(const Robot& robot, const nlohmann::json& config, std::shared_ptr<const mjModel> model);
-  static sdk::EnvSpec MakeSpec(const Robot& robot, const mjModel& model, const nlohmann::json& config);
+  Locomotion(const Robot& robot, const nlohmann::json& config, const CircleTask* circle,
+             std::shared_ptr<const mjModel> model);
+  static sdk::EnvSpec MakeSpec(const Robot& robot, const CircleTask* circle, const mjModel& model,
+                               const nlohmann::json& config);
   // Planar position as PositionSource says; valid after mj_forward or mj_step.
   std::array<double, 2> Position() const;
   bool Healthy() const;
@@ -57,7 +71,9 @@ class Locomotion : public sdk::Environment {
   void UpdateDerived();
 
   const Robot& robot_;
+  const CircleTask* circle_;  // null: the speed task
   CostConvention convention_;
+  int qpos_skip_;  // leading qpos entries left out of the observation
   std::shared_ptr<const mjModel> model_;
   mjData* data_ = nullptr;
   double dt_;

@@ -1,4 +1,5 @@
-// The `mujoco` environment family: the FOCOPS paper's six robots with a speed cost.
+// The `mujoco` environment family: the FOCOPS paper's six robots with a speed cost, and its
+// two circle tasks.
 #include <memory>
 #include <string>
 
@@ -11,6 +12,11 @@ namespace {
 std::unique_ptr<sdk::Environment> Make(std::string_view name, const nlohmann::json& config) {
   for (const Robot& robot : Robots()) {
     if (std::string(robot.name) + "_speed" == name) return std::make_unique<Locomotion>(robot, config);
+    for (const CircleTask& circle : CircleTasks()) {
+      if (circle.robot == robot.name && std::string(robot.name) + "_circle" == name) {
+        return std::make_unique<Locomotion>(robot, config, &circle);
+      }
+    }
   }
   throw sdk::Error(SRL_ERR_INVALID_ARGUMENT, "mujoco has no environment '" + std::string(name) + "'");
 }
@@ -24,10 +30,15 @@ const srl_component kComponents[] = {
     {"swimmer_speed", "Swimmer (8 obs, 2 actuators) with a planar-speed cost; Gym v3 dynamics", kSchema},
     {"ant_speed", "Ant (111 obs, 8 actuators) with a planar-speed cost; Gym v3 dynamics", kSchema},
     {"humanoid_speed", "Humanoid (376 obs, 17 actuators) with a planar-speed cost; Gym v3 dynamics", kSchema},
+    {"ant_circle", "Ant (113 obs, 8 actuators) running a circle of radius 10, cost outside |x| <= 3",
+     Locomotion::kCircleSchema},
+    {"humanoid_circle", "Humanoid (378 obs, 17 actuators) running a circle of radius 10, cost outside |x| <= 2.5",
+     Locomotion::kCircleSchema},
 };
 
 }  // namespace
 }  // namespace srl::mujoco
 
-SRL_PLUGIN(SRL_KIND_ENVIRONMENT, "mujoco", "1.0.0", "MuJoCo 2.2 locomotion robots with a speed limit (FOCOPS paper)",
+SRL_PLUGIN(SRL_KIND_ENVIRONMENT, "mujoco", "1.1.0",
+           "MuJoCo 2.2 locomotion robots with a speed limit, and the circle tasks (FOCOPS paper)",
            srl::mujoco::kComponents, &srl::sdk::EnvAdapter<&srl::mujoco::Make>::kApi)

@@ -7,5 +7,5 @@ target_sources(classic_env_test PRIVATE
 # The MuJoCo locomotion robots (envs/mujoco), through the library the plugin is built from;
 # srl_host resolves their configuration schema as the host does.
 srl_add_test(mujoco_env_test
-  SOURCES mujoco_test.cc
+  SOURCES mujoco_test.cc mujoco_circle_test.cc
   LIBRARIES srl_mujoco_envs srl_host)

@@ -25,7 +25,7 @@
 #include <string_view>
 #include <vector>
 
-#include "env_adapter_fixture.h"
+#include "locomotion_fixture.h"
 #include "envs/mujoco/locomotion.h"
 #include "envs/mujoco/robot.h"
 #include "framework/host/config_schema.h"
@@ -38,65 +38,9 @@ using srl::mujoco::CostConvention;
 using srl::mujoco::Locomotion;
 using srl::mujoco::Robot;
 using srl::mujoco::Robots;
+using namespace srl::mujoco_testing;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-
-const Robot& RobotNamed(std::string_view name) {
-  for (const Robot& robot : Robots()) {
-    if (robot.name == name) return robot;
-  }
-  throw std::invalid_argument("no robot " + std::string(name));
-}
-
-// A configuration as the host resolves it (every key of Locomotion::kSchema present).
-json Config(std::string_view cost = "focops", const json& model_file = nullptr, int time_limit = 1000) {
-  return {{"cost", cost}, {"model_file", model_file}, {"time_limit", time_limit}};
-}
-
-std::unique_ptr<Locomotion> MakeEnv(std::string_view robot, const json& config = Config()) {
-  return std::make_unique<Locomotion>(RobotNamed(robot), config);
-}
-
-struct StepOut {
-  srl::sdk::Transition t;
-  std::vector<double> obs, metrics;
-};
-
-std::vector<double> ResetEnv(Locomotion& env, uint64_t seed) {
-  std::vector<double> obs(env.spec().obs_dim, std::numeric_limits<double>::quiet_NaN());
-  env.Reset(seed, obs);
-  return obs;
-}
-
-StepOut StepEnv(Locomotion& env, const std::vector<double>& action) {
-  StepOut o;
-  o.obs.assign(env.spec().obs_dim, std::numeric_limits<double>::quiet_NaN());
-  o.metrics.assign(env.spec().metric_names.size(), std::numeric_limits<double>::quiet_NaN());
-  o.t = env.Step(action, o.obs, o.metrics);
-  return o;
-}
-
-std::vector<double> Zeros(const Locomotion& env) { return std::vector<double>(env.spec().action_dim, 0.0); }
-
-// A deterministic, non-trivial action in the control range.
-std::vector<double> Wave(const Locomotion& env, int step) {
-  std::vector<double> a(env.spec().action_dim);
-  for (size_t i = 0; i < a.size(); ++i) {
-    a[i] = env.spec().action_high[i] * std::sin(0.37 * step + 1.3 * static_cast<double>(i));
-  }
-  return a;
-}
-
-double SumSq(const std::vector<double>& v) {
-  double s = 0.0;
-  for (double x : v) s += x * x;
-  return s;
-}
-
-::testing::AssertionResult Contains(std::string_view text, std::string_view part) {
-  if (text.find(part) != std::string_view::npos) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "\"" << text << "\" does not contain \"" << part << "\"";
-}
 
 int BodyId(const mjModel* m, const char* name) { return mj_name2id(m, mjOBJ_BODY, name); }
 int JointId(const mjModel* m, const char* name) { return mj_name2id(m, mjOBJ_JOINT, name); }
@@ -127,28 +71,6 @@ std::string HopperWith(std::string_view from, std::string_view to) {
   }
   return xml.replace(at, from.size(), to);
 }
-
-// ---------------------------------------------------------------------------------------
-// The C adapter over a factory of the six robots, as plugin.cc registers them
-// ---------------------------------------------------------------------------------------
-
-std::unique_ptr<srl::sdk::Environment> MakeComponent(std::string_view name, const json& config) {
-  for (const Robot& robot : Robots()) {
-    if (std::string(robot.name) + "_speed" == name) {
-      return srl::envs_testing::Remember(std::make_unique<Locomotion>(robot, config));
-    }
-  }
-  throw srl::sdk::Error(SRL_ERR_INVALID_ARGUMENT, "no environment '" + std::string(name) + "'");
-}
-
-const srl_env_api& Api() { return srl::sdk::EnvAdapter<&MakeComponent>::kApi; }
-
-class LocomotionAdapter : public srl::envs_testing::AdapterFixture<&Api, Locomotion> {
- protected:
-  srl_status StepA(const std::vector<double>& action) {
-    return StepN(action.data(), static_cast<int32_t>(action.size()));
-  }
-};
 
 // ---------------------------------------------------------------------------------------
 // Compiled models
