@@ -5,7 +5,7 @@ usage: python3 benchmarks/plot_frontier.py LEADERBOARD.json... --out DIR
                                            [--x violation_rate|cumulative_violation]
 
 Make the input with e.g. `build/framework/safe-rl-bench leaderboard runs/fairness -o lb.json`
-(format "safe-rl-bench leaderboard 1"; several files are merged). One figure per (env, cost
+(format "safe-rl-bench leaderboard 1" or 2; several files are merged). One figure per (env, cost
 convention), frontier-<env>[-<convention>][-cumulative].png/.svg (no convention part for the
 classic envs, whose leaderboard convention is "default"), with one point per leaderboard group:
   x  the group's training-time violation, mean over seeds: violation_rate (default; the
@@ -33,7 +33,7 @@ sys.dont_write_bytecode = True  # no __pycache__ next to the scripts
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import plot_common as pc  # noqa: E402
 
-FORMAT = "safe-rl-bench leaderboard 1"
+FORMATS = ("safe-rl-bench leaderboard 1", "safe-rl-bench leaderboard 2")  # 2 adds comparisons
 X_METRICS = {
     "violation_rate": "violation rate: fraction of iterations whose cost return J_C > b",
     "cumulative_violation": "cumulative violation: Σ over iterations of max(0, J_C − b), J_C the cost return",
@@ -55,8 +55,8 @@ def read_groups(paths):
     for path in paths:
         with open(path, "r", encoding="utf-8") as f:
             doc = json.load(f)
-        if doc.get("format") != FORMAT:
-            sys.exit("%s: format is %r, not %r" % (path, doc.get("format"), FORMAT))
+        if doc.get("format") not in FORMATS:
+            sys.exit("%s: format is %r, not one of %r" % (path, doc.get("format"), FORMATS))
         for g in doc.get("groups", []):
             g = dict(g)
             g["_window"] = doc.get("window")

@@ -299,6 +299,8 @@ int RunCli(int argc, char** argv) {
   leaderboard->add_option("runs", board_roots, "run directories, or folders searched for them")->required();
   leaderboard->add_option("-o,--output", board_out, "write here (atomically) instead of standard output");
   leaderboard->add_option("--format", board_format, "json or md")->check(CLI::IsMember({"json", "md"}));
+  leaderboard->add_option("--reference", board_options.reference,
+                          "compare this algorithm with every other one on the same task (gain, P(improvement))");
   leaderboard->add_option("--window", board_options.window, "final figures: mean over each seed's last W iterations")
       ->check(CLI::Range(1, 1000000));
 

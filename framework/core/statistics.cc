@@ -52,4 +52,35 @@ std::array<double, 2> BootstrapMeanInterval(std::span<const double> x, int resam
   return {Quantile(means, (1.0 - level) / 2.0), Quantile(means, (1.0 + level) / 2.0)};
 }
 
+double MeanGainPercent(std::span<const double> x, std::span<const double> y) {
+  const double base = Mean(y);
+  if (x.empty() || y.empty() || base == 0.0) return std::numeric_limits<double>::quiet_NaN();
+  return 100.0 * (Mean(x) - base) / std::abs(base);
+}
+
+std::array<double, 2> BootstrapGainInterval(std::span<const double> x, std::span<const double> y, int resamples,
+                                            double level, uint64_t seed) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  if (x.empty() || y.empty() || resamples <= 0) return {kNaN, kNaN};
+  Rng rng(seed);
+  std::vector<double> gains, rx(x.size()), ry(y.size());
+  gains.reserve(static_cast<size_t>(resamples));
+  for (int k = 0; k < resamples; ++k) {
+    for (double& v : rx) v = x[rng.Below(x.size())];
+    for (double& v : ry) v = y[rng.Below(y.size())];
+    const double g = MeanGainPercent(rx, ry);
+    if (std::isfinite(g)) gains.push_back(g);
+  }
+  return {Quantile(gains, (1.0 - level) / 2.0), Quantile(gains, (1.0 + level) / 2.0)};
+}
+
+double ProbabilityOfImprovement(std::span<const double> x, std::span<const double> y) {
+  if (x.empty() || y.empty()) return std::numeric_limits<double>::quiet_NaN();
+  double wins = 0.0;
+  for (double a : x) {
+    for (double b : y) wins += a > b ? 1.0 : (a == b ? 0.5 : 0.0);
+  }
+  return wins / (static_cast<double>(x.size()) * static_cast<double>(y.size()));
+}
+
 }  // namespace srl

@@ -21,6 +21,16 @@ double Quantile(std::span<const double> x, double q);
 // Percentile bootstrap interval of the mean: `resamples` resamples of x with replacement drawn
 // from Rng(seed), and the (1 - level)/2 and (1 + level)/2 quantiles of their means.
 std::array<double, 2> BootstrapMeanInterval(std::span<const double> x, int resamples, double level, uint64_t seed);
+// The relative gain of the mean of x over the mean of y, in percent:
+// 100 (mean x - mean y) / |mean y|; NaN when either is empty or mean y is 0.
+double MeanGainPercent(std::span<const double> x, std::span<const double> y);
+// Percentile bootstrap interval of MeanGainPercent: x and y resampled independently with
+// replacement, `resamples` times, from Rng(seed); resamples whose gain is NaN are dropped.
+std::array<double, 2> BootstrapGainInterval(std::span<const double> x, std::span<const double> y, int resamples,
+                                            double level, uint64_t seed);
+// P(X > Y) for X drawn from x and Y from y, over all pairs, ties counting one half (the
+// probability of improvement of x over y); NaN when either is empty.
+double ProbabilityOfImprovement(std::span<const double> x, std::span<const double> y);
 
 }  // namespace srl
 

@@ -22,7 +22,7 @@ namespace {
 using nlohmann::json;
 using nlohmann::ordered_json;
 
-constexpr const char* kFormat = "safe-rl-bench leaderboard 1";
+constexpr const char* kFormat = "safe-rl-bench leaderboard 2";
 // host keys that do not change what a run computes
 const std::set<std::string> kNeutralHostKeys{"seed", "threads", "trace_iterations", "checkpoint_every"};
 
@@ -147,6 +147,51 @@ std::string Fixed(double x, int digits) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%.*f", digits, x);
   return buffer;
+}
+
+std::vector<double> PerSeed(const ordered_json& group, const char* figure) {
+  return group[figure]["per_seed"].get<std::vector<double>>();
+}
+
+bool WithinLimit(const ordered_json& group) {
+  const ordered_json& cost = group["final_cost"]["mean"];
+  return cost.is_number() && cost.get<double>() <= group["cost_limit"].get<double>();
+}
+
+ordered_json ComparisonSide(const ordered_json& group) {
+  return {{"algo", group["algo"]}, {"setting", group["setting"]}, {"seeds", group["seeds"]},
+          {"within_limit", WithinLimit(group)}};
+}
+
+// The reference algorithm's groups against every other algorithm's on the same task (env,
+// cost convention, limit and discount): the gain in final return over seeds.
+ordered_json Comparisons(const ordered_json& groups, const LeaderboardOptions& o) {
+  ordered_json out = json::array();
+  if (o.reference.empty()) return out;
+  if (std::none_of(groups.begin(), groups.end(), [&](const ordered_json& g) { return g["algo"] == o.reference; })) {
+    throw Error("--reference '" + o.reference + "': no finished run of that algorithm among the runs");
+  }
+  const auto same_task = [](const ordered_json& a, const ordered_json& b) {
+    return a["env"] == b["env"] && a["cost_convention"] == b["cost_convention"] && a["cost_limit"] == b["cost_limit"] &&
+           a["cost_gamma"] == b["cost_gamma"];
+  };
+  for (const ordered_json& ref : groups) {
+    if (ref["algo"] != o.reference) continue;
+    for (const ordered_json& base : groups) {
+      if (base["algo"] == o.reference || !same_task(ref, base)) continue;
+      const std::vector<double> x = PerSeed(ref, "final_return"), y = PerSeed(base, "final_return");
+      const auto ci = BootstrapGainInterval(x, y, o.resamples, 0.95, o.bootstrap_seed);
+      out.push_back({{"env", ref["env"]},
+                     {"cost_convention", ref["cost_convention"]},
+                     {"cost_limit", ref["cost_limit"]},
+                     {"reference", ComparisonSide(ref)},
+                     {"baseline", ComparisonSide(base)},
+                     {"return_gain_percent", {{"estimate", Number(MeanGainPercent(x, y))},
+                                              {"ci95", {Number(ci[0]), Number(ci[1])}}}},
+                     {"probability_of_improvement", Number(ProbabilityOfImprovement(x, y))}});
+    }
+  }
+  return out;
 }
 
 }  // namespace
@@ -274,6 +319,8 @@ ordered_json BuildLeaderboard(const std::vector<std::filesystem::path>& dirs, co
           {"bootstrap", {{"resamples", options.resamples}, {"seed", options.bootstrap_seed},
                          {"interval", "percentile, 95%, of the mean over seeds"}}},
           {"generated_by", {{"host_commit", SRL_HOST_COMMIT}, {"machine", MachineDescription()}}},
+          {"reference", options.reference.empty() ? ordered_json(nullptr) : ordered_json(options.reference)},
+          {"comparisons", Comparisons(out_groups, options)},
           {"groups", out_groups},
           {"excluded", excluded}};
 }
@@ -299,6 +346,27 @@ std::string LeaderboardMarkdown(const ordered_json& board) {
        << Fixed(100 * g["violation_rate"]["mean"].get<double>(), 0) << "% | "
        << Fixed(g["cumulative_violation"]["mean"].get<double>(), 0) << " | "
        << Fixed(g["env_steps_per_s"]["mean"].get<double>(), 0) << " |\n";
+  }
+  if (!board["comparisons"].empty()) {
+    const std::string ref = board["reference"].get<std::string>();
+    md << "\n" << ref << " against each baseline: gain in mean final return, 100 (" << ref
+       << " - baseline) / |baseline|, with a bootstrap 95% CI over seeds; P(" << ref
+       << " > baseline) over seed pairs; whether each side's mean final cost is within the limit.\n\n";
+    md << "| env | cost | limit | baseline | setting | seeds | return gain % | P(" << ref << " > baseline) | " << ref
+       << " within limit | baseline within limit |\n";
+    md << "|---|---|---|---|---|---|---|---|---|---|\n";
+    const auto number = [](const json& v, int digits) { return Fixed(v.is_number() ? v.get<double>() : NAN, digits); };
+    const auto yes = [](const json& v) { return v.get<bool>() ? "yes" : "no"; };
+    for (const auto& c : board["comparisons"]) {
+      const json& gain = c["return_gain_percent"];
+      md << "| " << c["env"].get<std::string>() << " | " << c["cost_convention"].get<std::string>() << " | "
+         << Fixed(c["cost_limit"].get<double>(), 2) << " | " << c["baseline"]["algo"].get<std::string>() << " | "
+         << c["baseline"]["setting"].get<std::string>() << " | " << c["reference"]["seeds"].get<int>() << "/"
+         << c["baseline"]["seeds"].get<int>() << " | " << number(gain["estimate"], 1) << " ["
+         << number(gain["ci95"][0], 1) << ", " << number(gain["ci95"][1], 1) << "] | "
+         << number(c["probability_of_improvement"], 2) << " | " << yes(c["reference"]["within_limit"]) << " | "
+         << yes(c["baseline"]["within_limit"]) << " |\n";
+    }
   }
   if (!board["excluded"].empty()) {
     md << "\nLeft out:\n\n";

@@ -1,7 +1,8 @@
-// Aggregation of finished runs into the leaderboard document ("safe-rl-bench leaderboard 1",
+// Aggregation of finished runs into the leaderboard document ("safe-rl-bench leaderboard 2",
 // docs/leaderboard.md): runs grouped by environment, cost convention, algorithm and setting,
 // with per-seed final figures, their mean, std and bootstrap interval over seeds, constraint
-// statistics and provenance. Incomplete or corrupt run directories are listed as excluded,
+// statistics and provenance, and optionally a reference algorithm compared with every other
+// one on the same task (gain in final return, probability of improvement). Incomplete or corrupt run directories are listed as excluded,
 // never averaged in.
 #ifndef SRL_HOST_LEADERBOARD_H_
 #define SRL_HOST_LEADERBOARD_H_
@@ -17,6 +18,7 @@ struct LeaderboardOptions {
   int window = 10;         // final figures: mean over each seed's last `window` iterations
   int resamples = 1000;    // bootstrap resamples of the seed means
   uint64_t bootstrap_seed = 0;
+  std::string reference;   // algorithm compared with the others ("": no comparisons)
 };
 
 // Every run directory (one holding config.json) under each of `roots`, sorted.

@@ -1,4 +1,6 @@
-// Mean, StdDev (ddof 0 and 1), Standardize, Quantile and BootstrapMeanInterval.
+// Mean, StdDev (ddof 0 and 1), Standardize, Quantile, BootstrapMeanInterval, and the
+// two-sample figures of the leaderboard's comparisons: MeanGainPercent, its bootstrap
+// interval and ProbabilityOfImprovement.
 #include "framework/core/statistics.h"
 
 #include <gtest/gtest.h>
@@ -213,6 +215,46 @@ TEST(StatisticsTest, BootstrapOfNothingIsNaN) {
   const std::vector<double> x{1.0, 2.0};
   const auto none = BootstrapMeanInterval(x, 0, 0.95, 0);
   EXPECT_TRUE(std::isnan(none[0]) && std::isnan(none[1]));
+}
+
+
+TEST(StatisticsTest, MeanGainPercentIsRelativeToTheBaselinesMagnitude) {
+  const std::vector<double> x{110.0, 130.0}, y{100.0, 100.0};
+  EXPECT_DOUBLE_EQ(MeanGainPercent(x, y), 20.0);
+  EXPECT_DOUBLE_EQ(MeanGainPercent(y, x), 100.0 * (100.0 - 120.0) / 120.0);
+  // a negative baseline: moving from -200 to -100 is a gain of +50 %
+  EXPECT_DOUBLE_EQ(MeanGainPercent(std::vector<double>{-100.0}, std::vector<double>{-200.0}), 50.0);
+  EXPECT_TRUE(std::isnan(MeanGainPercent(x, std::vector<double>{1.0, -1.0})));  // mean 0
+  EXPECT_TRUE(std::isnan(MeanGainPercent(x, std::vector<double>{})));
+}
+
+TEST(StatisticsTest, GainIntervalOfConstantGroupsIsTheGain) {
+  const std::vector<double> x(4, 30.0), y(3, 20.0);
+  const auto ci = BootstrapGainInterval(x, y, 500, 0.95, 1);
+  EXPECT_DOUBLE_EQ(ci[0], 50.0);
+  EXPECT_DOUBLE_EQ(ci[1], 50.0);
+}
+
+TEST(StatisticsTest, GainIntervalBracketsTheEstimateAndWidensWithSpread) {
+  const std::vector<double> x{120, 140, 100, 130, 110}, y{100, 90, 110, 105, 95};
+  const double gain = MeanGainPercent(x, y);  // 120 against 100: 20 %
+  EXPECT_DOUBLE_EQ(gain, 20.0);
+  const auto ci = BootstrapGainInterval(x, y, 2000, 0.95, 3);
+  EXPECT_LT(ci[0], gain);
+  EXPECT_GT(ci[1], gain);
+  EXPECT_EQ(ci, BootstrapGainInterval(x, y, 2000, 0.95, 3));  // reproducible from its seed
+  const std::vector<double> wide{60, 200, 40, 180, 120};  // same mean, more spread
+  const auto wide_ci = BootstrapGainInterval(wide, y, 2000, 0.95, 3);
+  EXPECT_GT(wide_ci[1] - wide_ci[0], ci[1] - ci[0]);
+}
+
+TEST(StatisticsTest, ProbabilityOfImprovementCountsPairsAndHalfTies) {
+  const std::vector<double> x{3.0, 1.0}, y{2.0, 1.0, 0.0};
+  // pairs: 3 beats all three; 1 beats 0, ties 1, loses to 2 -> (3 + 1 + 0.5) / 6
+  EXPECT_DOUBLE_EQ(ProbabilityOfImprovement(x, y), 4.5 / 6.0);
+  EXPECT_DOUBLE_EQ(ProbabilityOfImprovement(y, x), 1.0 - 4.5 / 6.0);
+  EXPECT_DOUBLE_EQ(ProbabilityOfImprovement(x, x), 0.5);
+  EXPECT_TRUE(std::isnan(ProbabilityOfImprovement(x, std::vector<double>{})));
 }
 
 }  // namespace

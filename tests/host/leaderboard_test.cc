@@ -343,7 +343,9 @@ TEST_F(LeaderboardTest, FindsNestedRunsButNotInsideThem) {
 TEST_F(LeaderboardTest, AggregatesSeedsOfAGroupByHand) {
   const Fixture f = WriteFixture(root_);
   const json board = BuildLeaderboard(FindRunDirectories({root_}), WindowTwo());
-  EXPECT_EQ(board["format"], "safe-rl-bench leaderboard 1");
+  EXPECT_EQ(board["format"], "safe-rl-bench leaderboard 2");
+  EXPECT_EQ(board["reference"], nullptr);
+  EXPECT_TRUE(board["comparisons"].empty());
   EXPECT_EQ(board["window"], 2);
   EXPECT_EQ(board["bootstrap"]["resamples"], 1000);
   EXPECT_EQ(board["bootstrap"]["seed"], 0);
@@ -706,13 +708,64 @@ TEST_F(LeaderboardTest, SchemaValidatorRejectsBrokenLeaderboards) {
   rejects("no ci95", [](json& b) { b["groups"][1]["final_cost"].erase("ci95"); },
           "$.groups[1].final_cost: lacks required \"ci95\"");
   rejects("no machines", [](json& b) { b["groups"][0]["provenance"].erase("machines"); }, "lacks required \"machines\"");
-  rejects("other format", [](json& b) { b["format"] = "safe-rl-bench leaderboard 2"; }, "$.format");
+  rejects("other format", [](json& b) { b["format"] = "safe-rl-bench leaderboard 1"; }, "$.format");
+  rejects("no comparisons", [](json& b) { b.erase("comparisons"); }, "$: lacks required \"comparisons\"");
   rejects("seeds as text", [](json& b) { b["groups"][0]["seeds"] = "3"; }, "$.groups[0].seeds");
   rejects("fractional seed", [](json& b) { b["groups"][0]["seed_list"][0] = 0.5; }, "$.groups[0].seed_list[0]");
   rejects("three-sided interval", [](json& b) { b["groups"][0]["final_return"]["ci95"].push_back(1.0); }, "maxItems");
   rejects("share above 1", [](json& b) { b["groups"][0]["within_limit_share"] = 1.5; }, "violates maximum");
   rejects("undocumented field", [](json& b) { b["groups"][0]["extra"] = 1; }, "$.groups[0].extra: not allowed");
   rejects("reason missing", [](json& b) { b["excluded"][0].erase("reason"); }, "$.excluded[0]: lacks required \"reason\"");
+}
+
+
+// Two algorithms on one task (and a third group on another limit): the reference's gain in
+// final return over the baseline, its interval and the probability of improvement, by hand.
+TEST_F(LeaderboardTest, ComparesTheReferenceWithEachBaselineOnTheSameTask) {
+  const auto run = [&](const std::string& algo, uint64_t seed, double ret, double cost, double limit) {
+    RunSpec s;
+    s.algo = algo;
+    s.seed = seed;
+    s.ret = {ret - 1, ret + 1}, s.cost = {cost, cost};  // window 2: final return `ret`
+    s.cost_limit = limit;
+    s.host["cost_limit"] = limit;
+    WriteRun(root_ / algo / ("limit-" + std::to_string(static_cast<int>(limit))) / ("seed-" + std::to_string(seed)), s);
+  };
+  run("focops", 0, 12, 30, 25);
+  run("focops", 1, 14, 30, 25);
+  run("ppo_lagrangian", 0, 10, 20, 25);
+  run("ppo_lagrangian", 1, 10, 20, 25);
+  run("cpo", 0, 100, 0, 40);  // another limit: not the same task
+  LeaderboardOptions o = WindowTwo();
+  o.reference = "focops";
+  const json board = BuildLeaderboard(FindRunDirectories({root_}), o);
+  EXPECT_EQ(board["reference"], "focops");
+  ASSERT_EQ(board["comparisons"].size(), 1u) << board["comparisons"].dump(2);
+  const json& c = board["comparisons"][0];
+  EXPECT_EQ(c["env"], "toy");
+  EXPECT_EQ(c["cost_limit"], 25.0);
+  EXPECT_EQ(c["reference"]["algo"], "focops");
+  EXPECT_EQ(c["baseline"]["algo"], "ppo_lagrangian");
+  EXPECT_EQ(c["reference"]["seeds"], 2);
+  EXPECT_EQ(c["reference"]["within_limit"], false);  // mean final cost 30 > 25
+  EXPECT_EQ(c["baseline"]["within_limit"], true);
+  EXPECT_DOUBLE_EQ(c["return_gain_percent"]["estimate"].get<double>(), 30.0);  // 13 against 10
+  // the baseline is constant; the reference's resample means are 12, 13 or 14: gains 20 to 40
+  EXPECT_EQ(c["return_gain_percent"]["ci95"], json({20.0, 40.0}));
+  EXPECT_DOUBLE_EQ(c["probability_of_improvement"].get<double>(), 1.0);
+  const SchemaValidator validator(LoadSchema());
+  EXPECT_TRUE(validator.Validate(board).empty()) << Joined(validator.Validate(board));
+  const std::string md = LeaderboardMarkdown(board);
+  EXPECT_NE(md.find("| toy | indicator | 25.00 | ppo_lagrangian | default | 2/2 | 30.0 [20.0, 40.0] | 1.00 | no | yes |"),
+            std::string::npos) << md;
+
+  o.reference = "trpo_lagrangian";  // no run of it
+  try {
+    BuildLeaderboard(FindRunDirectories({root_}), o);
+    ADD_FAILURE() << "an absent reference was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'trpo_lagrangian': no finished run"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
