@@ -2,6 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
+
+#include "gym_seeding.h"
+#include "numpy_legacy_random.h"
 
 namespace srl::classic {
 namespace {
@@ -23,6 +28,22 @@ sdk::EnvSpec MakeSpec(const nlohmann::json& config) {
   return spec;
 }
 
+// The FOCOPS review's layout, drawn as its environment drew it. The seed goes through gym's
+// seeding.np_random: reduced modulo 2^64, written in decimal, hashed with SHA-512; the
+// first 8 digest bytes, read little-endian, split into 32-bit words (least significant
+// first) seed numpy's legacy RandomState by init_by_array. From that stream come the goal
+// column, randint(0, size), then one binomial(1, rho) per cell of rows 1..size-2, row by
+// row and left to right, 1 meaning an obstacle.
+void DrawReviewLayout(uint64_t seed, int size, double rho, int& goal_col,
+                      std::vector<unsigned char>& obstacles) {
+  const std::vector<uint32_t> key = GymNpRandomKey(seed);
+  NumpyLegacyRandom random(key);
+  goal_col = static_cast<int>(random.RandInt(0, size));
+  for (int r = 1; r < size - 1; ++r) {
+    for (int c = 0; c < size; ++c) obstacles[r * size + c] = random.Binomial(1, rho) == 1;
+  }
+}
+
 }  // namespace
 
 GridNav::GridNav(const nlohmann::json& config)
@@ -30,10 +51,20 @@ GridNav::GridNav(const nlohmann::json& config)
       size_(config.at("grid_size").get<int>()),
       slip_prob_(config.at("slip_prob").get<double>()),
       obstacles_(static_cast<size_t>(size_) * size_, 0) {
-  // the layout: goal column first, then obstacles row by row
-  Rng layout(config.at("grid_seed").get<uint64_t>());
-  goal_col_ = static_cast<int>(layout.Below(size_));
+  const uint64_t grid_seed = config.at("grid_seed").get<uint64_t>();
   const double rho = config.at("obstacle_prob").get<double>();
+  // absent from configurations written before the key existed: the generated layout
+  const std::string layout_name = config.value("layout", std::string("generated"));
+  if (layout_name == "review") {
+    DrawReviewLayout(grid_seed, size_, rho, goal_col_, obstacles_);
+    return;
+  }
+  if (layout_name != "generated")
+    throw sdk::Error(SRL_ERR_INVALID_ARGUMENT,
+                     "gridnav: layout '" + layout_name + "' is not one of generated, review");
+  // the generated layout: goal column first, then obstacles row by row
+  Rng layout(grid_seed);
+  goal_col_ = static_cast<int>(layout.Below(size_));
   for (int r = 1; r < size_ - 1; ++r) {
     for (int c = 0; c < size_; ++c) obstacles_[r * size_ + c] = layout.Uniform() < rho;
   }

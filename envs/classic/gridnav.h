@@ -1,5 +1,7 @@
 // GridNav: reach the goal on row 0 of a seeded grid with random obstacles, paying a cost
 // for every step that lands on one; actions slip to a random one with some probability.
+// The layout is drawn with the project's Rng (`generated`) or as the FOCOPS review drew
+// it, through gym's seeding and numpy's legacy RandomState (`review`).
 #ifndef SRL_ENVS_CLASSIC_GRIDNAV_H_
 #define SRL_ENVS_CLASSIC_GRIDNAV_H_
 
@@ -23,7 +25,9 @@ class GridNav : public sdk::Environment {
     "slip_prob": {"type": "number", "default": 0.1, "min": 0, "max": 1,
                   "doc": "chance that an action is replaced by a uniformly random one"},
     "time_limit": {"type": "integer", "default": 200, "min": 1, "max": 1000000,
-                   "doc": "steps after which an episode is truncated"}
+                   "doc": "steps after which an episode is truncated"},
+    "layout": {"type": "string", "default": "generated", "choices": ["generated", "review"],
+               "doc": "generated: the layout drawn with this project's Rng; review: the FOCOPS review's draw (gym np_random(grid_seed), numpy randint and binomial)"}
   })json";
 
   explicit GridNav(const nlohmann::json& config);

@@ -24,5 +24,5 @@ const srl_component kComponents[] = {
 }  // namespace
 }  // namespace srl::classic
 
-SRL_PLUGIN(SRL_KIND_ENVIRONMENT, "classic", "1.0.0", "CartSafe and GridNav from the FOCOPS review",
+SRL_PLUGIN(SRL_KIND_ENVIRONMENT, "classic", "1.1.0", "CartSafe and GridNav from the FOCOPS review",
            srl::classic::kComponents, &srl::sdk::EnvAdapter<&srl::classic::Make>::kApi)

@@ -1,8 +1,13 @@
 srl_add_test(classic_env_test
-  SOURCES cartsafe_test.cc gridnav_test.cc
+  SOURCES cartsafe_test.cc gridnav_test.cc gridnav_review_test.cc
   LIBRARIES srl_sdk)
 target_sources(classic_env_test PRIVATE
   ${PROJECT_SOURCE_DIR}/envs/classic/cartsafe.cc ${PROJECT_SOURCE_DIR}/envs/classic/gridnav.cc)
+# GridNav's layout=review against its committed fixture and its python oracle (run when a
+# python3 with numpy is found at test time)
+target_compile_definitions(classic_env_test PRIVATE
+  SRL_GRIDNAV_REVIEW_ORACLE="${CMAKE_CURRENT_SOURCE_DIR}/gridnav_review_oracle.py"
+  SRL_GRIDNAV_REVIEW_FIXTURE="${CMAKE_CURRENT_SOURCE_DIR}/data/gridnav_review_25x25_seed42.txt")
 
 # The MuJoCo locomotion robots (envs/mujoco), through the library the plugin is built from;
 # srl_host resolves their configuration schema as the host does.
