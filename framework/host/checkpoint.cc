@@ -1,12 +1,15 @@
 #include "checkpoint.h"
 
+#include <atomic>
 #include <cerrno>
+#include <cstring>
 #include <fcntl.h>
 #include <fstream>
 #include <sstream>
 #include <unistd.h>
 
 #include "error.h"
+#include "run_directory.h"
 #include "framework/core/hash.h"
 
 namespace srl::host {
@@ -54,24 +57,37 @@ std::string UnsealCheckpoint(const std::string& sealed, const std::string& file)
 }
 
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view bytes) {
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) throw Error("cannot write '" + tmp.string() + "': " + std::strerror(errno));
+  // a temporary name of this writer's own: two processes writing one file never share it
+  static std::atomic<uint64_t> counter{0};
+  const std::filesystem::path tmp =
+      path.string() + "." + std::to_string(::getpid()) + "-" + std::to_string(counter++) + ".tmp";
+  const auto fail = [&](const char* step, int error) {
+    ::unlink(tmp.c_str());
+    throw Error("cannot write '" + path.string() + "' (" + step + " of '" + tmp.filename().string() +
+                "'): " + std::strerror(error));
+  };
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) fail("create", errno);
   size_t written = 0;
   while (written < bytes.size()) {
     const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
     if (n < 0) {
+      if (errno == EINTR) continue;
       const int e = errno;
       ::close(fd);
-      throw Error("cannot write '" + tmp.string() + "': " + std::strerror(e));
+      fail("write", e);
     }
     written += static_cast<size_t>(n);
   }
-  ::fsync(fd);
-  ::close(fd);
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw Error("cannot rename '" + tmp.string() + "' to '" + path.string() + "': " + ec.message());
+  if (::fsync(fd) != 0) {
+    const int e = errno;
+    ::close(fd);
+    fail("fsync", e);
+  }
+  if (::close(fd) != 0) fail("close", errno);
+  if (::rename(tmp.c_str(), path.c_str()) != 0) fail("rename", errno);
+  // the rename itself is durable once the folder is synced
+  SyncDirectory(path.has_parent_path() ? path.parent_path() : std::filesystem::path("."));
 }
 
 std::string ReadFile(const std::filesystem::path& path) {

@@ -2,9 +2,11 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <stdio.h>  // renameat2, RENAME_NOREPLACE
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
 
@@ -41,17 +43,73 @@ void CheckCreatable(const std::filesystem::path& root) {
   }
 }
 
-void CreateRunDirectory(const RunPaths& paths) {
-  CheckCreatable(paths.root);
+namespace {
+
+// Removes the staging directories of `prefix` in `parent` that no process holds: those left
+// by a start that was killed.
+void RemoveAbandonedStagings(const std::filesystem::path& parent, const std::string& prefix) {
   std::error_code ec;
-  const std::filesystem::path parent = std::filesystem::absolute(paths.root, ec).parent_path();
-  std::filesystem::create_directories(parent, ec);
-  // create_directory reports an existing leaf: of two processes racing, one loses here
-  if (ec || !std::filesystem::create_directory(paths.root, ec) ||
-      !std::filesystem::create_directory(paths.checkpoint_dir(), ec)) {
-    throw Error("cannot create output directory '" + paths.root.string() + "': " +
-                (ec ? ec.message() : std::string("it already exists")));
+  for (const auto& entry : std::filesystem::directory_iterator(parent, ec)) {
+    if (entry.path().filename().string().rfind(prefix, 0) != 0 || !entry.is_directory(ec)) continue;
+    const int fd = ::open((entry.path() / ".lock").c_str(), O_RDWR | O_CLOEXEC);
+    const bool held = fd >= 0 && ::flock(fd, LOCK_EX | LOCK_NB) != 0;
+    if (fd >= 0) ::close(fd);
+    if (!held) std::filesystem::remove_all(entry.path(), ec);
   }
+}
+
+}  // namespace
+
+StagedRunDirectory::StagedRunDirectory(const RunPaths& final_paths) : final_(final_paths) {
+  CheckCreatable(final_.root);
+  std::error_code ec;
+  const std::filesystem::path absolute = std::filesystem::absolute(final_.root, ec);
+  const std::filesystem::path parent = absolute.parent_path();
+  std::filesystem::create_directories(parent, ec);
+  if (ec) throw Error("cannot create output directory '" + final_.root.string() + "': " + ec.message());
+  std::string prefix = absolute.filename().string();
+  prefix.insert(prefix.begin(), '.');
+  prefix.append(".starting-");
+  RemoveAbandonedStagings(parent, prefix);
+  std::string name = (parent / (prefix + "XXXXXX")).string();
+  if (::mkdtemp(name.data()) == nullptr) {
+    throw Error("cannot create output directory '" + final_.root.string() + "': " + std::strerror(errno));
+  }
+  staging_.root = name;
+  if (!std::filesystem::create_directory(staging_.checkpoint_dir(), ec)) {
+    const std::string reason = ec.message();
+    std::filesystem::remove_all(staging_.root, ec);
+    throw Error("cannot create '" + staging_.checkpoint_dir().string() + "': " + reason);
+  }
+}
+
+StagedRunDirectory::~StagedRunDirectory() {
+  if (published_) return;
+  std::error_code ec;
+  std::filesystem::remove_all(staging_.root, ec);
+}
+
+void StagedRunDirectory::Publish() {
+  SyncDirectory(staging_.root);
+  SyncDirectory(staging_.checkpoint_dir());
+  // RENAME_NOREPLACE: of two processes starting one run, the second fails here
+  if (::renameat2(AT_FDCWD, staging_.root.c_str(), AT_FDCWD, final_.root.c_str(), RENAME_NOREPLACE) != 0) {
+    const int e = errno;
+    throw Error("cannot create output directory '" + final_.root.string() + "': " +
+                (e == EEXIST ? std::string("it already exists") : std::string(std::strerror(e))));
+  }
+  published_ = true;
+  std::error_code ec;
+  SyncDirectory(std::filesystem::absolute(final_.root, ec).parent_path());
+}
+
+void SyncDirectory(const std::filesystem::path& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) throw Error("cannot open directory '" + dir.string() + "' to sync it: " + std::strerror(errno));
+  const int rc = ::fsync(fd);
+  const int e = errno;
+  ::close(fd);
+  if (rc != 0) throw Error("cannot sync directory '" + dir.string() + "': " + std::strerror(e));
 }
 
 RunLock::RunLock(const RunPaths& paths) {

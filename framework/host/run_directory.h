@@ -28,8 +28,34 @@ std::filesystem::path DefaultRunDirectory(const std::filesystem::path& base, con
 // Fails with a clear message unless `root` does not exist and can be created.
 void CheckCreatable(const std::filesystem::path& root);
 
-// Creates the directory tree; throws Error naming the path on failure.
-void CreateRunDirectory(const RunPaths& paths);
+// A run directory being started. It is created under a hidden temporary name beside its
+// final path (".NAME.starting-XXXXXX", with its checkpoint/ folder), filled by the caller,
+// then moved into place in one rename by Publish, so that a run directory either does not
+// exist or holds a complete first checkpoint: a start killed at any point can be started
+// again. Until published, the destructor removes the staging directory; one left by a
+// killed process is hidden, never taken for a run, and removed by the next start of the
+// same run (a staging directory whose lock a live process holds is left alone).
+class StagedRunDirectory {
+ public:
+  // Throws Error unless `final_paths.root` is creatable and the staging directory could be made.
+  explicit StagedRunDirectory(const RunPaths& final_paths);
+  ~StagedRunDirectory();
+  StagedRunDirectory(const StagedRunDirectory&) = delete;
+  StagedRunDirectory& operator=(const StagedRunDirectory&) = delete;
+
+  // Where to write the run's first files.
+  const RunPaths& staging() const { return staging_; }
+  // Renames the staging directory to the final path (never over an existing one) and syncs
+  // the parent folder; throws Error naming the problem.
+  void Publish();
+
+ private:
+  RunPaths final_, staging_;
+  bool published_ = false;
+};
+
+// fsyncs a directory, so that renames and creations inside it are durable; throws Error.
+void SyncDirectory(const std::filesystem::path& dir);
 
 // Fails unless `root` holds a config and a checkpoint to resume from.
 void CheckResumable(const RunPaths& paths);

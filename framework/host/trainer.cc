@@ -141,13 +141,18 @@ nlohmann::ordered_json Trainer::ConfigDocument() const {
 }
 
 void Trainer::Start() {
-  CreateRunDirectory(paths_);
-  lock_ = std::make_unique<RunLock>(paths_);
-  WriteFileAtomically(paths_.config(), ConfigDocument().dump(2) + "\n");
-  log_ = std::make_unique<ProgressLog>(paths_.root, 0, 0, std::vector<std::string>{});
+  // iteration 0 is written under a temporary name and renamed into place: a start that is
+  // killed or fails leaves no run directory, so it can simply be started again
+  StagedRunDirectory staged(paths_);
+  const RunPaths& staging = staged.staging();
+  lock_ = std::make_unique<RunLock>(staging);  // the lock file moves with the directory
+  WriteFileAtomically(staging.config(), ConfigDocument().dump(2) + "\n");
+  log_ = std::make_unique<ProgressLog>(staging.root, 0, 0, std::vector<std::string>{});
   session_start_ = std::chrono::steady_clock::now();
-  // a run stopped before its first iteration can still be resumed
-  WriteFileAtomically(paths_.checkpoint(), SealCheckpoint(SaveCheckpoint()));
+  WriteFileAtomically(staging.checkpoint(), SealCheckpoint(SaveCheckpoint()));
+  log_.reset();
+  staged.Publish();
+  log_ = std::make_unique<ProgressLog>(paths_.root, 0, 0, std::vector<std::string>{});
 }
 
 void Trainer::Resume() {

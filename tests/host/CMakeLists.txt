@@ -28,3 +28,6 @@ add_dependencies(tune_test safe-rl-bench srl_classic srl_focops)
 
 srl_add_test(trace_test SOURCES trace_test.cc cli_runner.cc LIBRARIES srl_host)
 add_dependencies(trace_test safe-rl-bench srl_classic srl_ppo)
+
+srl_add_test(crash_test SOURCES crash_test.cc cli_runner.cc LIBRARIES nlohmann_json::nlohmann_json)
+add_dependencies(crash_test safe-rl-bench srl_classic srl_ppo)
