@@ -18,7 +18,7 @@ class GridNav : public sdk::Environment {
   static constexpr const char* kSchema = R"json({
     "grid_size": {"type": "integer", "default": 25, "min": 3, "max": 256,
                   "doc": "side of the square grid"},
-    "grid_seed": {"type": "integer", "default": 42, "min": 0,
+    "grid_seed": {"type": "integer", "default": 42, "min": 0, "max": 18446744073709551615,
                   "doc": "seed of the goal column and obstacle layout"},
     "obstacle_prob": {"type": "number", "default": 0.3, "min": 0, "max": 1,
                       "doc": "chance that a cell of rows 1..size-2 is an obstacle"},

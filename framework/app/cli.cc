@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <iostream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "framework/host/checkpoint.h"
@@ -43,7 +44,8 @@ void OnSignal(int signal) {
 struct TrainArgs {
   std::string algo, env, config_file, out, resume;
   std::vector<std::string> sets;
-  int64_t seed = -1, iterations = -1, stop_after = -1;
+  std::string seed, iterations;  // exact integers, range-checked by the host schema
+  int64_t stop_after = -1;
   std::vector<int64_t> trace_iterations;
 };
 
@@ -75,8 +77,14 @@ json UserConfig(const TrainArgs& a) {
       user[key] = value;
     }
   }
-  if (a.seed >= 0) user["seed"] = a.seed;
-  if (a.iterations >= 0) user["iterations"] = a.iterations;
+  // --seed and --iterations: exact integers, range-checked with the other host keys
+  for (const auto& [option, key, text] : {std::tuple{"--seed", "seed", &a.seed},
+                                          std::tuple{"--iterations", "iterations", &a.iterations}}) {
+    if (text->empty()) continue;
+    const json value = json::parse(*text, nullptr, /*allow_exceptions=*/false);
+    if (!value.is_number_integer()) throw Error(std::string(option) + " '" + *text + "' is not an integer");
+    user[key] = value;
+  }
   if (!a.trace_iterations.empty()) user["trace_iterations"] = a.trace_iterations;
   return user;
 }
@@ -95,7 +103,7 @@ int Train(const TrainArgs& a, const std::vector<std::string>& plugin_dirs, const
   host::RunPaths paths;
   if (!a.resume.empty()) {
     if (!a.algo.empty() || !a.env.empty() || !a.config_file.empty() || !a.out.empty() || !a.sets.empty() ||
-        a.seed >= 0 || a.iterations >= 0 || !a.trace_iterations.empty()) {
+        !a.seed.empty() || !a.iterations.empty() || !a.trace_iterations.empty()) {
       throw Error("--resume continues a run exactly as its config.json says; drop --algo, --env, --config, "
                   "--set, --seed, --iterations, --trace-iterations and --out");
     }
@@ -264,8 +272,8 @@ int RunCli(int argc, char** argv) {
   CLI::App* train = app.add_subcommand("train", "train an algorithm on an environment and write a run directory");
   train->add_option("--algo", t.algo, "algorithm name (see `list`)");
   train->add_option("--env", t.env, "environment name (see `list`)");
-  train->add_option("--seed", t.seed, "run seed")->check(CLI::NonNegativeNumber);
-  train->add_option("--iterations", t.iterations, "number of iterations K")->check(CLI::PositiveNumber);
+  train->add_option("--seed", t.seed, "run seed (host key seed)");
+  train->add_option("--iterations", t.iterations, "number of iterations K (host key iterations)");
   train->add_option("--trace-iterations", t.trace_iterations,
                     "iterations whose per-timestep metrics go to traces/ (e.g. 10,50,100)")
       ->delimiter(',')

@@ -1,6 +1,8 @@
 #include "config_schema.h"
 
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <vector>
 
 #include "error.h"
@@ -15,6 +17,11 @@ std::string TypeName(const nlohmann::json& v) {
   return v.type_name();
 }
 
+// Integers are exact in a double up to 2^53; an integral number beyond that is refused.
+constexpr double kExactDoubleInteger = 9007199254740992.0;
+// The maximum of an integer key whose schema gives none: the value must fit an int.
+constexpr int64_t kImplicitIntegerMax = 2147483647;
+
 void CheckRange(const nlohmann::json& spec, const nlohmann::json& value, const std::string& where) {
   const double x = value.get<double>();
   if (!std::isfinite(x)) throw Error(where + " must be finite");
@@ -26,6 +33,46 @@ void CheckRange(const nlohmann::json& spec, const nlohmann::json& value, const s
     throw Error(where + " = " + value.dump() + " is above its maximum " +
                 spec["max"].dump());
   }
+}
+
+// The exact value of an integer setting (a JSON integer, or an integral number that a
+// double holds exactly), range-checked in integer arithmetic against the spec's bounds
+// (an integer key without "max" must fit an int). Returns it as int64 or, above
+// INT64_MAX, as uint64.
+nlohmann::json CheckInteger(const nlohmann::json& spec, const nlohmann::json& value, const std::string& where,
+                            const std::function<Error()>& wrong) {
+  // a bound of the schema, as an exact integer
+  const auto bound = [&](const char* key, int64_t otherwise) -> nlohmann::json {
+    if (!spec.contains(key)) return otherwise;
+    const nlohmann::json& b = spec[key];
+    if (b.is_number_integer()) return b;
+    return static_cast<int64_t>(std::floor(b.get<double>()));
+  };
+  nlohmann::json exact;
+  if (value.is_number_integer()) {
+    exact = value;
+  } else if (value.is_number_float() && std::isfinite(value.get<double>()) &&
+             value.get<double>() == std::floor(value.get<double>())) {
+    if (std::abs(value.get<double>()) > kExactDoubleInteger) {
+      throw Error(where + " = " + value.dump() + " is not an exact integer (write it without a fraction or exponent)");
+    }
+    exact = static_cast<int64_t>(value.get<double>());
+  } else {
+    throw wrong();
+  }
+  const nlohmann::json max = bound("max", kImplicitIntegerMax);
+  const nlohmann::json min = bound("min", std::numeric_limits<int64_t>::min());
+  // compare as unsigned when either side is beyond int64, else as int64
+  const auto less = [](const nlohmann::json& a, const nlohmann::json& b) {
+    const bool a_neg = !a.is_number_unsigned() && a.get<int64_t>() < 0;
+    const bool b_neg = !b.is_number_unsigned() && b.get<int64_t>() < 0;
+    if (a_neg != b_neg) return a_neg;
+    if (a_neg) return a.get<int64_t>() < b.get<int64_t>();
+    return a.get<uint64_t>() < b.get<uint64_t>();
+  };
+  if (less(exact, min)) throw Error(where + " = " + exact.dump() + " is below its minimum " + min.dump());
+  if (less(max, exact)) throw Error(where + " = " + exact.dump() + " is above its maximum " + max.dump());
+  return exact;
 }
 
 // Checks one value against its key's spec; returns it in canonical form.
@@ -45,13 +92,7 @@ nlohmann::json CheckValue(const nlohmann::json& spec, const nlohmann::json& valu
     out = value.get<double>();
     CheckRange(spec, value, where);
   } else if (type == "integer") {
-    const bool integral = value.is_number_integer() ||
-                          (value.is_number_float() && std::isfinite(value.get<double>()) &&
-                           value.get<double>() == std::floor(value.get<double>()));
-    if (!integral) throw wrong();
-    out = value.is_number_unsigned() ? nlohmann::json(value.get<uint64_t>())
-                                     : nlohmann::json(static_cast<int64_t>(value.get<double>()));
-    CheckRange(spec, value, where);
+    out = CheckInteger(spec, value, where, wrong);
   } else if (type == "boolean") {
     if (!value.is_boolean()) throw wrong();
   } else if (type == "string") {
@@ -60,7 +101,7 @@ nlohmann::json CheckValue(const nlohmann::json& spec, const nlohmann::json& valu
     if (!value.is_array() || (value.empty() && !spec.value("allow_empty", false))) throw wrong();
     for (size_t i = 0; i < value.size(); ++i) {
       if (!value[i].is_number_integer()) throw wrong();
-      CheckRange(spec, value[i], where + "[" + std::to_string(i) + "]");
+      out[i] = CheckInteger(spec, value[i], where + "[" + std::to_string(i) + "]", wrong);
     }
   } else {
     throw Error(where + " has unknown schema type '" + type + "'");

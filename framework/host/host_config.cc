@@ -6,9 +6,9 @@ namespace srl::host {
 
 const nlohmann::json& HostSchema() {
   static const nlohmann::json schema = nlohmann::json::parse(R"json({
-    "seed": {"type": "integer", "default": 0, "min": 0, "doc": "run seed; every random stream derives from it"},
-    "iterations": {"type": "integer", "default": 500, "min": 1, "doc": "policy updates K"},
-    "steps_per_iteration": {"type": "integer", "default": 2048, "min": 1, "doc": "environment steps N per batch"},
+    "seed": {"type": "integer", "default": 0, "min": 0, "max": 9223372036854775807, "doc": "run seed; every random stream derives from it"},
+    "iterations": {"type": "integer", "default": 500, "min": 1, "max": 100000000, "doc": "policy updates K"},
+    "steps_per_iteration": {"type": "integer", "default": 2048, "min": 1, "max": 10000000, "doc": "environment steps N per batch"},
     "num_envs": {"type": "integer", "default": 1, "min": 1, "max": 4096, "doc": "environment instances V; each runs N/V steps per iteration from a reset"},
     "threads": {"type": "integer", "default": 1, "min": 1, "max": 256, "doc": "worker threads: they step the environments, and a second one fits the critics beside the policy update"},
     "hidden_sizes": {"type": "integer_array", "default": [64, 64], "min": 1, "max": 4096, "doc": "hidden layer widths of the policy and both critics"},
@@ -24,13 +24,13 @@ const nlohmann::json& HostSchema() {
     "policy_lr": {"type": "number", "default": 0.0003, "min": 0, "doc": "Adam learning rate of the policy service's optimizer"},
     "critic_lr": {"type": "number", "default": 0.0003, "min": 0, "doc": "Adam learning rate of both critics"},
     "lr_decay": {"type": "boolean", "default": true, "doc": "decay learning rates linearly to 0 over the run"},
-    "critic_epochs": {"type": "integer", "default": 10, "min": 0, "doc": "passes over the batch per critic fit (with critic_schedule policy_epochs: for algorithms that report no epoch count)"},
+    "critic_epochs": {"type": "integer", "default": 10, "min": 0, "max": 1000, "doc": "passes over the batch per critic fit (with critic_schedule policy_epochs: for algorithms that report no epoch count)"},
     "critic_schedule": {"type": "string", "default": "policy_epochs", "choices": ["policy_epochs", "fixed"], "doc": "policy_epochs: after the update, as many passes as the algorithm's epochs stat (stops with its KL early stop, as the FOCOPS reference does); fixed: critic_epochs passes, beside the update when threads >= 2"},
-    "critic_minibatch_size": {"type": "integer", "default": 64, "min": 1, "doc": "samples per critic step"},
+    "critic_minibatch_size": {"type": "integer", "default": 64, "min": 1, "max": 10000000, "doc": "samples per critic step"},
     "critic_l2": {"type": "number", "default": 0.001, "min": 0, "doc": "L2 penalty on critic parameters"},
-    "score_window": {"type": "integer", "default": 100, "min": 1, "doc": "finished episodes in the logged return/cost window"},
-    "checkpoint_every": {"type": "integer", "default": 1, "min": 1, "doc": "iterations between checkpoints"},
-    "trace_iterations": {"type": "integer_array", "default": [], "allow_empty": true, "min": 1, "doc": "iterations whose batch is written to traces/ as per-timestep metrics, masked by the episodes alive"}
+    "score_window": {"type": "integer", "default": 100, "min": 1, "max": 1000000, "doc": "finished episodes in the logged return/cost window"},
+    "checkpoint_every": {"type": "integer", "default": 1, "min": 1, "max": 100000000, "doc": "iterations between checkpoints"},
+    "trace_iterations": {"type": "integer_array", "default": [], "allow_empty": true, "min": 1, "max": 100000000, "doc": "iterations whose batch is written to traces/ as per-timestep metrics, masked by the episodes alive"}
   })json");
   return schema;
 }

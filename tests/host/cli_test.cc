@@ -65,6 +65,32 @@ TEST(Cli, WrongTypesAndRanges) {
   ExpectRefused("--algo ppo --env cartsafe --set seed", {"--set 'seed' is not key=value"});
 }
 
+// Integers are exact and bounded by what they mean and fit: nothing beyond is narrowed,
+// wrapped or rounded into another value, and no run directory is made.
+TEST(Cli, IntegerSettingsAreExactAndBounded) {
+  ExpectRefused("--algo ppo --env cartsafe --set checkpoint_every=4294967296",
+                {"'checkpoint_every' = 4294967296 is above its maximum 100000000"});
+  ExpectRefused("--algo ppo --env cartsafe --set critic_minibatch_size=4294967296",
+                {"'critic_minibatch_size' = 4294967296 is above its maximum"});
+  ExpectRefused("--algo ppo --env cartsafe --iterations 9223372036854775807", {"'iterations'", "above its maximum"});
+  ExpectRefused("--algo ppo --env cartsafe --set iterations=1e300", {"'iterations' = 1e+300 is not an exact integer"});
+  ExpectRefused("--algo ppo --env cartsafe --set algo.minibatch_size=99999999999", {"'minibatch_size'", "above its maximum"});
+  ExpectRefused("--algo ppo --env cartsafe --set seed=18446744073709551615",
+                {"'seed' = 18446744073709551615 is above its maximum 9223372036854775807"});
+  ExpectRefused("--algo ppo --env cartsafe --set seed=-1", {"'seed' = -1 is below its minimum 0"});
+  ExpectRefused("--algo ppo --env cartsafe --seed 18446744073709551615",
+                {"'seed' = 18446744073709551615 is above its maximum 9223372036854775807"});
+  ExpectRefused("--algo ppo --env cartsafe --seed 3.5", {"--seed '3.5' is not an integer"});
+  ExpectRefused("--algo ppo --env cartsafe --iterations 0", {"'iterations' = 0 is below its minimum 1"});
+  // a seed above 2^53 is kept to the last digit
+  TempDir dir;
+  const std::string run = dir / "run";
+  const CliResult r = RunCli("--algo ppo --env cartsafe --seed 9007199254740993" + kSmall + "--out '" + run + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(ReadText(fs::path(run) / "config.json").find("\"seed\": 9007199254740993"), std::string::npos);
+  EXPECT_NE(ReadText(fs::path(run) / "summary.json").find("\"seed\": 9007199254740993"), std::string::npos);
+}
+
 TEST(Cli, OutputDirectoryThatExistsIsRefused) {
   TempDir dir;
   fs::create_directories(dir / "run");

@@ -61,6 +61,32 @@ TEST(ConfigSchema, RefusesBadValuesNamingTheKey) {
   EXPECT_EQ(ErrorOf(json::array({1})), "plugin 'x': configuration must be a JSON object, got [1]");
 }
 
+TEST(ConfigSchema, IntegersAreExactAndFitWhatReadsThem) {
+  const json schema = ParseSchema(R"json({
+    "n": {"type": "integer", "default": 1, "min": 0, "doc": "no max: must fit an int"},
+    "big": {"type": "integer", "default": 0, "min": 0, "max": 18446744073709551615, "doc": "a uint64"},
+    "list": {"type": "integer_array", "default": [1], "min": 1, "doc": "ints"}
+  })json", "test");
+  const auto error = [&](const json& user) {
+    try {
+      ResolveConfig(schema, user, "p");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(error({{"n", 2147483648LL}}), "p: 'n' = 2147483648 is above its maximum 2147483647");
+  EXPECT_EQ(error({{"n", 2147483647}}), "");
+  EXPECT_EQ(error({{"list", {1, 4294967296LL}}}), "p: 'list'[1] = 4294967296 is above its maximum 2147483647");
+  EXPECT_EQ(error({{"n", 1e300}}), "p: 'n' = 1e+300 is not an exact integer (write it without a fraction or exponent)");
+  EXPECT_NE(error({{"big", 9007199254740994.0}}).find("is not an exact integer"), std::string::npos);  // 2^53 + 2
+  // exact through int64 and uint64, never through a double
+  EXPECT_EQ(ResolveConfig(schema, {{"big", 9007199254740993LL}}, "p")["big"].get<uint64_t>(), 9007199254740993ULL);
+  EXPECT_EQ(ResolveConfig(schema, {{"big", 18446744073709551615ULL}}, "p")["big"].get<uint64_t>(), 18446744073709551615ULL);
+  EXPECT_EQ(ResolveConfig(schema, {{"n", 7.0}}, "p")["n"], 7);
+  EXPECT_EQ(error({{"big", -1}}), "p: 'big' = -1 is below its minimum 0");
+}
+
 TEST(ConfigSchema, RefusesMalformedSchemas) {
   EXPECT_THROW(ParseSchema("{not json", "p"), Error);
   EXPECT_THROW(ParseSchema(R"({"k": {"type": "number"}})", "p"), Error);  // no default

@@ -59,7 +59,9 @@ typedef enum srl_plugin_kind {
  * {"type": "number"|"integer"|"boolean"|"string"|"integer_array", "default": v,
  *  "min": x, "max": y, "choices": [...], "nullable": true, "doc": "one line"};
  * "min", "max" (bounds of a number, or of each element), "choices" and "nullable"
- * (null allowed) are optional; the default must satisfy the spec.
+ * (null allowed) are optional; the default must satisfy the spec. Integers are checked
+ * exactly (an integral number beyond 2^53 is refused), and an integer key without "max"
+ * must fit an int (at most 2147483647).
  * The host validates a user's configuration against it and passes the plugin a
  * complete configuration (every key present) as a JSON object. */
 typedef struct srl_component {

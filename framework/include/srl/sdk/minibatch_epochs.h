@@ -17,7 +17,7 @@ namespace srl::sdk {
 // Schema of the settings every minibatch-epoch algorithm has (see EpochSettingsFrom).
 inline constexpr const char* kEpochSchema = R"json({
   "epochs": {"type": "integer", "default": 10, "min": 1, "max": 1000, "doc": "passes over the batch per iteration"},
-  "minibatch_size": {"type": "integer", "default": 64, "min": 1, "doc": "samples per gradient step"},
+  "minibatch_size": {"type": "integer", "default": 64, "min": 1, "max": 10000000, "doc": "samples per gradient step"},
   "max_grad_norm": {"type": "number", "default": 40, "min": 0, "doc": "clip the gradient to this Euclidean norm (0: none)"}
 })json";
 
