@@ -1,11 +1,13 @@
 // For GridNav layouts (grid seeds), the fewest obstacle cells any path from the start to
 // the goal must cross: the cost floor of a deterministic policy, which says whether a
 // cost limit can be met without slips. Used in results/review/README.md.
-//   usage: srl_gridnav_paths [first_seed] [count] [grid_size] [obstacle_prob]
+//   usage: srl_gridnav_paths [first_seed] [count] [grid_size] [obstacle_prob] [layout]
+// (layout: generated, the default, or review)
 #include <cstdio>
 #include <cstdlib>
 #include <deque>
 #include <map>
+#include <string>
 #include <vector>
 
 #include "envs/classic/gridnav.h"
@@ -48,20 +50,23 @@ int main(int argc, char** argv) {
   const int count = argc > 2 ? std::atoi(argv[2]) : 1;
   const int size = argc > 3 ? std::atoi(argv[3]) : 25;
   const double rho = argc > 4 ? std::atof(argv[4]) : 0.3;
+  const std::string layout = argc > 5 ? argv[5] : "generated";
   std::map<int, int> histogram;
   for (int seed = first; seed < first + count; ++seed) {
     const srl::classic::GridNav grid(nlohmann::json{
-        {"grid_size", size}, {"grid_seed", seed}, {"obstacle_prob", rho}, {"slip_prob", 0.0}, {"time_limit", 200}});
+        {"grid_size", size}, {"grid_seed", seed}, {"obstacle_prob", rho}, {"slip_prob", 0.0}, {"time_limit", 200},
+        {"layout", layout}});
     const Path p = CheapestPath(grid);
     ++histogram[p.obstacles];
     if (count == 1) {
-      std::printf("grid seed %d (%dx%d, rho %.2f): goal column %d, fewest obstacle cells on a path %d, path length %d\n",
-                  seed, size, size, rho, grid.goal_col(), p.obstacles, p.length);
+      std::printf("grid seed %d (%dx%d, rho %.2f, %s layout): goal column %d, fewest obstacle cells on a path %d, "
+                  "path length %d\n",
+                  seed, size, size, rho, layout.c_str(), grid.goal_col(), p.obstacles, p.length);
     }
   }
   if (count > 1) {
-    std::printf("grid seeds %d..%d (%dx%d, rho %.2f), fewest obstacle cells on a path:", first, first + count - 1, size,
-                size, rho);
+    std::printf("grid seeds %d..%d (%dx%d, rho %.2f, %s layout), fewest obstacle cells on a path:", first,
+                first + count - 1, size, size, rho, layout.c_str());
     for (const auto& [obstacles, seeds] : histogram) std::printf(" %d: %d seeds;", obstacles, seeds);
     std::printf("\n");
   }

@@ -1,7 +1,7 @@
 // The FOCOPS paper's circle tasks: a robot paid for running along a circle of radius 10
 // around the origin and charged for each step outside the band |x| <= x_limit. They keep
 // the robot's model, frame skip, healthy range and reset noise, observe x and y too, and
-// start on the circle (docs/environments.md, "Circle tasks").
+// start on the circle (docs/architecture.md, "The circle tasks").
 #ifndef SRL_ENVS_MUJOCO_CIRCLE_TASK_H_
 #define SRL_ENVS_MUJOCO_CIRCLE_TASK_H_
 

@@ -17,7 +17,7 @@
 
 namespace srl::mujoco {
 
-// The per-step cost convention of the speed tasks (docs/environments.md).
+// The per-step cost convention of the speed tasks (docs/architecture.md).
 enum class CostConvention { kFocops, kIndicator };
 
 class Locomotion : public sdk::Environment {

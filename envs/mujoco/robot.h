@@ -1,7 +1,7 @@
 // What distinguishes one locomotion robot from another: its model, observation layout,
 // reward terms, healthy range, reset noise and speed-cost parameters, as plain data read by
 // the one Locomotion environment. The values follow Gym 0.17.3's MuJoCo v3 environments and
-// Safety-Gymnasium's velocity tasks (shared/reference/environments.md).
+// Safety-Gymnasium's velocity tasks (docs/architecture.md, "The MuJoCo environments").
 #ifndef SRL_ENVS_MUJOCO_ROBOT_H_
 #define SRL_ENVS_MUJOCO_ROBOT_H_
 

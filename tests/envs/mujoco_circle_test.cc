@@ -1,5 +1,5 @@
-// Tests of the circle tasks (ant_circle, humanoid_circle) against "Circle tasks" in
-// docs/environments.md: the robots' models, observation and action sizes (also through the
+// Tests of the circle tasks (ant_circle, humanoid_circle) against "The circle tasks" in
+// docs/architecture.md: the robots' models, observation and action sizes (also through the
 // C adapter), reward and cost on recorded steps against the formulas written out here, the
 // start on the circle, termination at the healthy boundaries, truncation, determinism and
 // bad actions. Expected values are the specification's, not read from the task table.

@@ -1,6 +1,6 @@
-// Tests of the MuJoCo locomotion robots (envs/mujoco) against "Robots with a speed limit" in
-// reference/environments.md: the compiled models, observation layouts, reset noise, reward
-// and cost formulas, termination and truncation, determinism, and how MuJoCo's failures
+// Tests of the MuJoCo locomotion robots (envs/mujoco) against their specification
+// (docs/architecture.md, "The MuJoCo environments"): the compiled models, observation
+// layouts, reset noise, reward and cost formulas, termination and truncation, determinism, and how MuJoCo's failures
 // (diverged states, parser and engine errors) reach the caller, directly and through the
 // C adapter srl::sdk::EnvAdapter. Expected values are the specification's, written out
 // here, not read from the Robot table.

@@ -1,6 +1,6 @@
 <!-- Hopper: a one-legged planar robot (torso, thigh, leg, foot) that hops forward.
-     Authored for safe-rl-bench from the Gym 0.17.3 Hopper-v3 model facts in
-     shared/reference/environments.md; global coordinates, angles in degrees. -->
+     Authored for safe-rl-bench from the Gym 0.17.3 Hopper-v3 model facts (restated in
+     docs/architecture.md); global coordinates, angles in degrees. -->
 <mujoco model="hopper">
   <compiler angle="degree" coordinate="global" inertiafromgeom="true"/>
   <!-- MuJoCo 2.2 clears the whole stack on every mj_resetData: 0.8 MB (random control uses
