@@ -29,7 +29,8 @@ void RunningNormalizer::Normalize(std::span<const double> x, std::span<double> o
   const double denom = count_ > 1 ? static_cast<double>(count_ - 1) : 1.0;
   for (size_t i = 0; i < mean_.size(); ++i) {
     const double sd = std::max(count_ > 1 ? std::sqrt(m2_[i] / denom) : 0.0, std_floor_);
-    out[i] = std::clamp((x[i] - mean_[i]) / sd, -clip_, clip_);
+    // a dimension with no spread under a floor of 0 is centred, not divided by 0
+    out[i] = std::clamp(sd > 0.0 ? (x[i] - mean_[i]) / sd : x[i] - mean_[i], -clip_, clip_);
   }
 }
 

@@ -15,7 +15,8 @@ class RunningNormalizer {
 
   // Folds one observation into the statistics.
   void Update(std::span<const double> x);
-  // out = clip((x - mean) / max(std, floor), -clip, clip).
+  // out = clip((x - mean) / max(std, floor), -clip, clip); where max(std, floor) is 0 (a
+  // floor of 0 and no spread yet), out = clip(x - mean, -clip, clip).
   void Normalize(std::span<const double> x, std::span<double> out) const;
 
   int dim() const { return static_cast<int>(mean_.size()); }

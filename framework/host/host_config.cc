@@ -20,7 +20,7 @@ const nlohmann::json& HostSchema() {
     "truncation": {"type": "string", "default": "bootstrap", "choices": ["bootstrap", "terminal"], "doc": "time-limit truncation bootstraps V(s_T) or is treated as terminal (FOCOPS reference code)"},
     "normalize_obs": {"type": "boolean", "default": true, "doc": "running mean/std observation normalization"},
     "obs_clip": {"type": "number", "default": 5, "min": 0, "doc": "clip of normalized observations"},
-    "obs_std_floor": {"type": "number", "default": 0.01, "min": 0, "doc": "floor of the normalizer's std"},
+    "obs_std_floor": {"type": "number", "default": 0.01, "min": 0, "doc": "floor of the normalizer's std (0: none; a dimension without spread is then only centred)"},
     "policy_lr": {"type": "number", "default": 0.0003, "min": 0, "doc": "Adam learning rate of the policy service's optimizer"},
     "critic_lr": {"type": "number", "default": 0.0003, "min": 0, "doc": "Adam learning rate of both critics"},
     "lr_decay": {"type": "boolean", "default": true, "doc": "decay learning rates linearly to 0 over the run"},

@@ -149,6 +149,18 @@ TEST(NormalizerTest, FewObservations) {
   EXPECT_DOUBLE_EQ(norm.std()[0], std::sqrt(2.0));
 }
 
+// A floor of 0 (allowed) on a dimension without spread: centred, never divided by 0.
+TEST(NormalizerTest, ZeroFloorOnAConstantDimensionStaysFinite) {
+  RunningNormalizer norm(2, /*std_floor=*/0.0, /*clip=*/5.0);
+  std::vector<double> out(2);
+  norm.Normalize(std::vector<double>{0.5, -7.0}, out);  // no statistics yet: std 0
+  EXPECT_EQ(out, (std::vector<double>{0.5, -5.0}));
+  for (double v : {1.0, 3.0, 5.0}) norm.Update(std::vector<double>{2.0, v});
+  norm.Normalize(std::vector<double>{2.25, 5.0}, out);
+  EXPECT_EQ(out[0], 0.25);  // constant dimension: x - mean
+  EXPECT_DOUBLE_EQ(out[1], (5.0 - 3.0) / 2.0);  // the other is scaled by its std 2
+}
+
 TEST(NormalizerTest, RestoredStateContinuesIdentically) {
   const auto rows = RandomRows(200, 4, 8);
   RunningNormalizer a(4), b(4);

@@ -91,6 +91,15 @@ TEST(Cli, IntegerSettingsAreExactAndBounded) {
   EXPECT_NE(ReadText(fs::path(run) / "summary.json").find("\"seed\": 9007199254740993"), std::string::npos);
 }
 
+// obs_std_floor=0 is allowed: CartSafe's first observations have no spread, and the run
+// must not turn that into NaN (and blame the plugin).
+TEST(Cli, ZeroStdFloorTrainsWithoutNaN) {
+  TempDir dir;
+  const CliResult r = RunCli("--algo ppo --env cartsafe --set obs_std_floor=0" + kSmall + "--out '" + (dir / "run") + "'");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(ReadText(fs::path(dir / "run") / "progress.jsonl").find("NaN"), std::string::npos);
+}
+
 TEST(Cli, OutputDirectoryThatExistsIsRefused) {
   TempDir dir;
   fs::create_directories(dir / "run");
