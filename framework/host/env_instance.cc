@@ -11,14 +11,49 @@ EnvInstance::EnvInstance(const ComponentRef& ref, const nlohmann::json& config)
   const std::string json = config.dump();
   const srl_status status = api_->create(name_.c_str(), json.c_str(), &handle_, &err_);
   if (status != SRL_OK || handle_ == nullptr) Fail("create", status);
-  const srl_status spec_status = api_->spec(handle_, &spec_, &err_);
-  if (spec_status != SRL_OK) Fail("spec", spec_status);
-  const bool box = spec_.action_kind == SRL_SPACE_BOX;
-  if (spec_.obs_dim <= 0 || spec_.action_dim <= 0 || spec_.time_limit <= 0 ||
-      (!box && (spec_.action_kind != SRL_SPACE_DISCRETE || spec_.num_actions <= 0 || spec_.action_dim != 1)) ||
-      (box && (spec_.action_low == nullptr || spec_.action_high == nullptr)) ||
-      (spec_.num_metrics > 0 && spec_.metric_names == nullptr)) {
-    throw Error("environment '" + name_ + "' reports an invalid spec");
+  try {
+    const srl_status spec_status = api_->spec(handle_, &spec_, &err_);
+    if (spec_status != SRL_OK) Fail("spec", spec_status);
+    CheckSpec();
+  } catch (...) {
+    api_->destroy(handle_);  // the destructor does not run for a constructor that throws
+    throw;
+  }
+}
+
+void EnvInstance::CheckSpec() const {
+  const srl_env_spec& s = spec_;
+  const auto invalid = [&](const std::string& what) {
+    return Error("environment '" + name_ + "' reports an invalid spec: " + what);
+  };
+  if (s.obs_dim <= 0) throw invalid("obs_dim " + std::to_string(s.obs_dim) + " is not positive");
+  if (s.time_limit <= 0) throw invalid("time_limit " + std::to_string(s.time_limit) + " is not positive");
+  if (s.action_kind == SRL_SPACE_BOX) {
+    if (s.action_dim <= 0) throw invalid("action_dim " + std::to_string(s.action_dim) + " is not positive");
+    if (s.action_low == nullptr || s.action_high == nullptr) throw invalid("a Box space without action bounds");
+    for (int32_t i = 0; i < s.action_dim; ++i) {
+      const double low = s.action_low[i], high = s.action_high[i];
+      if (!std::isfinite(low) || !std::isfinite(high) || !(low < high)) {
+        throw invalid("action bounds [" + std::to_string(low) + ", " + std::to_string(high) + "] of dimension " +
+                      std::to_string(i) + " are not finite with low < high");
+      }
+    }
+  } else if (s.action_kind == SRL_SPACE_DISCRETE) {
+    if (s.num_actions <= 0 || s.action_dim != 1) {
+      throw invalid("a Discrete space needs num_actions > 0 (got " + std::to_string(s.num_actions) +
+                    ") and action_dim 1 (got " + std::to_string(s.action_dim) + ")");
+    }
+  } else {
+    throw invalid("action_kind " + std::to_string(static_cast<int>(s.action_kind)) + " is neither Box nor Discrete");
+  }
+  if (!std::isfinite(s.default_cost_limit)) throw invalid("default_cost_limit is not finite");
+  if (!(s.default_cost_gamma >= 0.0 && s.default_cost_gamma <= 1.0)) {
+    throw invalid("default_cost_gamma " + std::to_string(s.default_cost_gamma) + " is outside [0, 1]");
+  }
+  if (s.num_metrics < 0) throw invalid("num_metrics " + std::to_string(s.num_metrics) + " is negative");
+  if (s.num_metrics > 0 && s.metric_names == nullptr) throw invalid("metric_names is NULL");
+  for (int32_t i = 0; i < s.num_metrics; ++i) {
+    if (s.metric_names[i] == nullptr) throw invalid("metric_names[" + std::to_string(i) + "] is NULL");
   }
 }
 

@@ -29,6 +29,8 @@ class EnvInstance {
 
  private:
   [[noreturn]] void Fail(const char* call, srl_status status) const;
+  // Throws Error naming the first field of spec_ that is out of its range.
+  void CheckSpec() const;
   void CheckFinite(const char* what, std::span<const double> values) const;
 
   const srl_env_api* api_;

@@ -5,7 +5,7 @@ srl_add_test(host_test
 add_dependencies(host_test srl_classic srl_ppo test_wrong_major test_newer_minor test_older_minor test_no_entry test_bad_env)
 
 srl_add_test(cli_test SOURCES cli_test.cc cli_runner.cc LIBRARIES srl::sdk)
-add_dependencies(cli_test safe-rl-bench srl_classic srl_ppo test_bad_env test_wrong_major test_older_minor)
+add_dependencies(cli_test safe-rl-bench srl_classic srl_ppo test_bad_env test_bad_spec test_wrong_major test_older_minor)
 
 srl_add_test(pipeline_test SOURCES pipeline_test.cc cli_runner.cc LIBRARIES nlohmann_json::nlohmann_json)
 add_dependencies(pipeline_test safe-rl-bench srl_classic srl_ppo srl_focops srl_cpo srl_mujoco)

@@ -100,6 +100,26 @@ TEST(Cli, ZeroStdFloorTrainsWithoutNaN) {
   EXPECT_EQ(ReadText(fs::path(dir / "run") / "progress.jsonl").find("NaN"), std::string::npos);
 }
 
+// Every field of an environment's spec is checked before the host uses it.
+TEST(Cli, InvalidEnvironmentSpecsAreRefusedNamingTheField) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"negative_metrics", "num_metrics -3 is negative"},
+      {"null_metric_name", "metric_names[1] is NULL"},
+      {"inverted_bounds", "action bounds [-1.000000, -1.000000] of dimension 1 are not finite with low < high"},
+      {"non_finite_bounds", "of dimension 0 are not finite with low < high"},
+      {"non_finite_limit", "default_cost_limit is not finite"},
+      {"gamma_above_one", "default_cost_gamma 1.500000 is outside [0, 1]"},
+      {"zero_obs", "obs_dim 0 is not positive"},
+  };
+  for (const auto& [defect, message] : cases) {
+    SCOPED_TRACE(defect);
+    ExpectRefused(kBadDir + "--algo ppo --env bad_spec --set env.defect=" + defect,
+                  {"environment 'bad_spec' reports an invalid spec: ", message});
+  }
+  TempDir dir;  // the same plugin with a valid spec trains
+  EXPECT_EQ(RunCli(kBadDir + "--algo ppo --env bad_spec" + kSmall + "--out '" + (dir / "run") + "'").code, 0);
+}
+
 TEST(Cli, OutputDirectoryThatExistsIsRefused) {
   TempDir dir;
   fs::create_directories(dir / "run");
