@@ -24,7 +24,7 @@ add_custom_target(srl_commit_header
   COMMENT "Recording the host commit")
 
 add_library(srl_host STATIC
-  host/checkpoint.cc host/config_schema.cc host/env_instance.cc host/algo_instance.cc host/grid_spec.cc host/leaderboard.cc host/machine.cc host/tune_spec.cc
+  host/checkpoint.cc host/config_schema.cc host/env_instance.cc host/algo_instance.cc host/grid_spec.cc host/json_file.cc host/leaderboard.cc host/machine.cc host/tune_spec.cc
   host/host_config.cc host/plugin_registry.cc host/policy_server.cc host/progress_log.cc
   host/run_directory.cc host/run_setup.cc host/sampler.cc host/suggest.cc host/thread_pool.cc host/trace.cc host/trainer.cc)
 target_include_directories(srl_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}

@@ -15,6 +15,7 @@
 #include "framework/host/config_schema.h"
 #include "framework/host/error.h"
 #include "framework/host/host_config.h"
+#include "framework/host/json_file.h"
 #include "framework/host/leaderboard.h"
 #include "framework/host/plugin_registry.h"
 #include "framework/host/run_setup.h"
@@ -45,20 +46,45 @@ struct TrainArgs {
   std::string algo, env, config_file, out, resume;
   std::vector<std::string> sets;
   std::string seed, iterations;  // exact integers, range-checked by the host schema
-  int64_t stop_after = -1;
-  std::vector<int64_t> trace_iterations;
+  std::string stop_after, trace_iterations;  // checked by StopAfter and UserConfig
 };
+
+// One integer option, exactly (its range is checked where it is used).
+json IntegerOption(const std::string& option, const std::string& text) {
+  const json value = json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (!value.is_number_integer()) throw Error(option + " '" + text + "' is not an integer");
+  return value;
+}
+
+// A comma-separated list of integers, every item present ("1,,2" is refused).
+json IntegerList(const std::string& option, const std::string& text) {
+  json list = json::array();
+  size_t start = 0;
+  while (true) {
+    const size_t end = std::min(text.find(',', start), text.size());
+    const std::string item = text.substr(start, end - start);
+    if (item.empty()) throw Error(option + " '" + text + "': item " + std::to_string(list.size() + 1) + " is empty");
+    list.push_back(IntegerOption(option, item));
+    if (end == text.size()) return list;
+    start = end + 1;
+  }
+}
+
+// --stop-after: -1 when not given.
+int64_t StopAfter(const std::string& text) {
+  if (text.empty()) return -1;
+  const json n = IntegerOption("--stop-after", text);
+  if (n.is_number_unsigned() ? n.get<uint64_t>() > static_cast<uint64_t>(INT64_MAX) : n.get<int64_t>() < 0) {
+    throw Error("--stop-after '" + text + "' must be a non-negative integer");
+  }
+  return n.get<int64_t>();
+}
 
 // The user's configuration: --config file, then --set, then --seed/--iterations.
 json UserConfig(const TrainArgs& a) {
   json user = json::object();
   if (!a.config_file.empty()) {
-    const std::string text = host::ReadFile(a.config_file);
-    try {
-      user = json::parse(text);
-    } catch (const json::parse_error& e) {
-      throw Error("malformed JSON in --config '" + a.config_file + "': " + e.what());
-    }
+    user = host::ReadJsonFileStrictly(a.config_file, "--config");
     if (!user.is_object()) throw Error("--config '" + a.config_file + "' must hold a JSON object");
   }
   for (const std::string& s : a.sets) {
@@ -80,12 +106,9 @@ json UserConfig(const TrainArgs& a) {
   // --seed and --iterations: exact integers, range-checked with the other host keys
   for (const auto& [option, key, text] : {std::tuple{"--seed", "seed", &a.seed},
                                           std::tuple{"--iterations", "iterations", &a.iterations}}) {
-    if (text->empty()) continue;
-    const json value = json::parse(*text, nullptr, /*allow_exceptions=*/false);
-    if (!value.is_number_integer()) throw Error(std::string(option) + " '" + *text + "' is not an integer");
-    user[key] = value;
+    if (!text->empty()) user[key] = IntegerOption(option, *text);
   }
-  if (!a.trace_iterations.empty()) user["trace_iterations"] = a.trace_iterations;
+  if (!a.trace_iterations.empty()) user["trace_iterations"] = IntegerList("--trace-iterations", a.trace_iterations);
   return user;
 }
 
@@ -99,6 +122,7 @@ void CheckSameVersion(const host::ComponentRef& ref, const json& recorded, const
 }
 
 int Train(const TrainArgs& a, const std::vector<std::string>& plugin_dirs, const host::PluginRegistry& registry) {
+  const int64_t stop_after = StopAfter(a.stop_after);  // refused before anything is written
   std::unique_ptr<host::Trainer> trainer;
   host::RunPaths paths;
   if (!a.resume.empty()) {
@@ -109,9 +133,12 @@ int Train(const TrainArgs& a, const std::vector<std::string>& plugin_dirs, const
     }
     paths.root = a.resume;
     host::CheckResumable(paths);
-    json doc;
+    if (std::filesystem::exists(paths.summary())) {
+      std::fprintf(stderr, "run '%s' is already finished (it has summary.json); nothing to do\n", a.resume.c_str());
+      return 0;
+    }
+    const json doc = host::ReadJsonFileStrictly(paths.config(), "the run's config.json");
     try {
-      doc = json::parse(host::ReadFile(paths.config()));
       json user = doc.at("host");
       // runs started before critic_schedule existed fitted their critics on a fixed schedule
       if (!user.contains("critic_schedule")) user["critic_schedule"] = "fixed";
@@ -122,7 +149,8 @@ int Train(const TrainArgs& a, const std::vector<std::string>& plugin_dirs, const
       CheckSameVersion(setup.env, doc["env"], "environment");
       trainer = std::make_unique<host::Trainer>(setup, paths);
     } catch (const json::exception& e) {
-      throw Error("cannot resume '" + a.resume + "': malformed config.json: " + e.what());
+      throw Error("cannot resume '" + a.resume + "': its config.json lacks a field or has one of the wrong type (" +
+                  host::JsonErrorText(e) + ")");
     }
     trainer->Resume();
   } else {
@@ -142,7 +170,7 @@ int Train(const TrainArgs& a, const std::vector<std::string>& plugin_dirs, const
   ProgressDisplay display(stdout, ::isatty(STDOUT_FILENO) != 0);
   host::Trainer::Outcome outcome;
   try {
-    outcome = trainer->Run(a.stop_after, [&](const host::IterationReport& r) { display.Show(r); }, &g_interrupted);
+    outcome = trainer->Run(stop_after, [&](const host::IterationReport& r) { display.Show(r); }, &g_interrupted);
   } catch (const std::exception& e) {
     // the run stays resumable from its last checkpoint; record why it stopped
     host::WriteFileAtomically(paths.error(), json{{"error", e.what()}}.dump(2) + "\n");
@@ -275,15 +303,12 @@ int RunCli(int argc, char** argv) {
   train->add_option("--seed", t.seed, "run seed (host key seed)");
   train->add_option("--iterations", t.iterations, "number of iterations K (host key iterations)");
   train->add_option("--trace-iterations", t.trace_iterations,
-                    "iterations whose per-timestep metrics go to traces/ (e.g. 10,50,100)")
-      ->delimiter(',')
-      ->check(CLI::PositiveNumber);
+                    "iterations whose per-timestep metrics go to traces/ (e.g. 10,50,100)");
   train->add_option("--set", t.sets, "key=value: host key, algo.key or env.key (repeatable)");
   train->add_option("--config", t.config_file, "JSON file: host keys, \"algo\": {...}, \"env\": {...}");
   train->add_option("--out", t.out, "run directory (default runs/<env>/<algo>/seed-<seed>)");
   train->add_option("--resume", t.resume, "continue the run in this directory from its last checkpoint");
-  train->add_option("--stop-after", t.stop_after, "stop (resumably) after this many iterations of this call")
-      ->check(CLI::NonNegativeNumber);
+  train->add_option("--stop-after", t.stop_after, "stop (resumably) after this many iterations of this call");
 
   CLI::App* list = app.add_subcommand("list", "list the plugins found, their versions and files");
   std::string describe_name;

@@ -6,6 +6,7 @@
 #include "framework/host/checkpoint.h"
 #include "framework/host/error.h"
 #include "framework/host/grid_spec.h"
+#include "framework/host/json_file.h"
 #include "training_processes.h"
 
 namespace srl::app {
@@ -17,12 +18,7 @@ using nlohmann::json;
 
 int RunGrid(const std::string& spec_path, int jobs, bool dry_run, const std::vector<std::string>& plugin_dirs,
             const host::PluginRegistry& registry) {
-  json spec;
-  try {
-    spec = json::parse(host::ReadFile(spec_path));
-  } catch (const json::parse_error& e) {
-    throw Error("malformed JSON in grid spec '" + spec_path + "': " + e.what());
-  }
+  const json spec = host::ReadJsonFileStrictly(spec_path, "grid spec");
   const std::filesystem::path cwd = std::filesystem::current_path();
   const std::vector<GridRun> runs = host::ExpandGrid(spec, cwd);
   for (const GridRun& run : runs) {  // unknown names fail here, before anything starts

@@ -10,6 +10,7 @@
 
 #include "framework/host/checkpoint.h"
 #include "framework/host/error.h"
+#include "framework/host/json_file.h"
 #include "framework/host/leaderboard.h"
 #include "framework/host/tune_spec.h"
 #include "training_processes.h"
@@ -151,12 +152,7 @@ double CostConstraint(unsigned, const double* x, double*, void* data) {
 
 int RunTune(const std::string& spec_path, int jobs, const std::vector<std::string>& plugin_dirs,
             const host::PluginRegistry& registry) {
-  json doc;
-  try {
-    doc = json::parse(host::ReadFile(spec_path));
-  } catch (const json::parse_error& e) {
-    throw Error("malformed JSON in tune spec '" + spec_path + "': " + e.what());
-  }
+  const json doc = host::ReadJsonFileStrictly(spec_path, "tune spec");
   const host::TuneSpec spec = host::ParseTuneSpec(doc, std::filesystem::current_path());
   registry.Find(SRL_KIND_ALGORITHM, spec.algo);
   registry.Find(SRL_KIND_ENVIRONMENT, spec.env);

@@ -120,6 +120,38 @@ TEST(Cli, InvalidEnvironmentSpecsAreRefusedNamingTheField) {
   EXPECT_EQ(RunCli(kBadDir + "--algo ppo --env bad_spec" + kSmall + "--out '" + (dir / "run") + "'").code, 0);
 }
 
+// User-written JSON is read strictly, and list and count options take exactly what they say.
+TEST(Cli, StrictJsonAndOptionValues) {
+  TempDir dir;
+  std::ofstream(dir / "dup.json") << "{\"iterations\": 3, \"gamma\": 0.9, \"iterations\": 4}";
+  ExpectRefused("--algo ppo --env cartsafe --config '" + (dir / "dup.json") + "'",
+                {"malformed JSON in --config", "dup.json", "the key \"iterations\" appears twice in one object"});
+  std::ofstream(dir / "bad.json") << "{\"iterations\": }";
+  TempDir out;
+  const CliResult r = RunCli("--algo ppo --env cartsafe --config '" + (dir / "bad.json") + "' --out '" + (out / "run") + "'");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("parse error at line 1, column 16"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("[json.exception"), std::string::npos) << r.err;
+  ExpectRefused("--algo ppo --env cartsafe --trace-iterations 1,,2", {"--trace-iterations '1,,2': item 2 is empty"});
+  ExpectRefused("--algo ppo --env cartsafe --trace-iterations 1,2,", {"item 3 is empty"});
+  ExpectRefused("--algo ppo --env cartsafe --trace-iterations 0", {"'trace_iterations'[0] = 0 is below its minimum 1"});
+  ExpectRefused("--algo ppo --env cartsafe --stop-after -1", {"--stop-after '-1' must be a non-negative integer"});
+  ExpectRefused("--algo ppo --env cartsafe --stop-after 2x", {"--stop-after '2x' is not an integer"});
+}
+
+// Resuming a finished run changes nothing and says so.
+TEST(Cli, ResumingAFinishedRunLeavesItAsItIs) {
+  TempDir dir;
+  const fs::path run = dir / "run";
+  ASSERT_EQ(RunCli("--algo ppo --env cartsafe" + kSmall + "--out '" + run.string() + "'").code, 0);
+  const std::string summary = ReadText(run / "summary.json"), progress = ReadText(run / "progress.jsonl");
+  const CliResult r = RunCli("train --resume '" + run.string() + "'");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("is already finished"), std::string::npos) << r.err;
+  EXPECT_EQ(ReadText(run / "summary.json"), summary);
+  EXPECT_EQ(ReadText(run / "progress.jsonl"), progress);
+}
+
 TEST(Cli, OutputDirectoryThatExistsIsRefused) {
   TempDir dir;
   fs::create_directories(dir / "run");

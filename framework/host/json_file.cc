@@ -1,0 +1,43 @@
+#include "json_file.h"
+
+#include <set>
+#include <vector>
+
+#include "checkpoint.h"
+#include "error.h"
+
+namespace srl::host {
+std::string JsonErrorText(const nlohmann::json::exception& e) {
+  const std::string message = e.what();
+  const size_t end = message.find("] ");
+  return message.rfind('[', 0) == 0 && end != std::string::npos ? message.substr(end + 2) : message;
+}
+
+nlohmann::json ParseJsonStrictly(const std::string& text, const std::string& what) {
+  std::vector<std::set<std::string>> keys;  // the keys seen in each open object
+  std::string duplicate;
+  const nlohmann::json::parser_callback_t check = [&](int, nlohmann::json::parse_event_t event,
+                                                      nlohmann::json& parsed) {
+    if (event == nlohmann::json::parse_event_t::object_start) keys.emplace_back();
+    if (event == nlohmann::json::parse_event_t::object_end && !keys.empty()) keys.pop_back();
+    if (event == nlohmann::json::parse_event_t::key && !keys.empty() &&
+        !keys.back().insert(parsed.get<std::string>()).second && duplicate.empty()) {
+      duplicate = parsed.get<std::string>();
+    }
+    return true;
+  };
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(text, check);
+  } catch (const nlohmann::json::exception& e) {
+    throw Error("malformed JSON in " + what + ": " + JsonErrorText(e));
+  }
+  if (!duplicate.empty()) throw Error("malformed JSON in " + what + ": the key \"" + duplicate + "\" appears twice in one object");
+  return doc;
+}
+
+nlohmann::json ReadJsonFileStrictly(const std::filesystem::path& path, const std::string& kind) {
+  return ParseJsonStrictly(ReadFile(path), kind + " '" + path.string() + "'");
+}
+
+}  // namespace srl::host

@@ -1,0 +1,25 @@
+// Reading a JSON document a user wrote (a --config file, a grid or tune spec) strictly:
+// syntax errors and duplicate keys are refused with a message that names the file and the
+// place, without the JSON library's internal error codes.
+#ifndef SRL_HOST_JSON_FILE_H_
+#define SRL_HOST_JSON_FILE_H_
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace srl::host {
+
+// Parses `text`; `what` names the document in errors ("grid spec 'g.json'"). Throws Error.
+nlohmann::json ParseJsonStrictly(const std::string& text, const std::string& what);
+
+// A JSON library error as a message for people: without its "[json.exception...]" tag.
+std::string JsonErrorText(const nlohmann::json::exception& e);
+
+// Reads and parses the file at `path`; `kind` ("grid spec", "--config") and the path name
+// it in errors. Throws Error.
+nlohmann::json ReadJsonFileStrictly(const std::filesystem::path& path, const std::string& kind);
+
+}  // namespace srl::host
+
+#endif  // SRL_HOST_JSON_FILE_H_
