@@ -23,6 +23,7 @@
 #include "framework/host/trainer.h"
 #include "grid_command.h"
 #include "progress_display.h"
+#include "training_processes.h"
 #include "tune_command.h"
 
 namespace srl::app {
@@ -167,6 +168,7 @@ int Train(const TrainArgs& a, const std::vector<std::string>& plugin_dirs, const
 
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
+  StopWithParentGrid();
   ProgressDisplay display(stdout, ::isatty(STDOUT_FILENO) != 0);
   host::Trainer::Outcome outcome;
   try {

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -11,12 +12,14 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <map>
 
 #include "framework/host/checkpoint.h"
 #include "framework/host/error.h"
+#include "framework/host/run_directory.h"
 
 extern char** environ;
 
@@ -82,6 +85,16 @@ struct Child {
   std::chrono::steady_clock::time_point start;
 };
 
+// Whether another process holds the run directory's lock: it is being trained elsewhere.
+bool HeldElsewhere(const GridRun& run) {
+  try {
+    const host::RunLock probe(host::RunPaths{run.dir});
+    return false;
+  } catch (const Error&) {
+    return true;
+  }
+}
+
 pid_t Spawn(const std::vector<std::string>& argv, const std::filesystem::path& log) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
@@ -91,6 +104,14 @@ pid_t Spawn(const std::vector<std::string>& argv, const std::filesystem::path& l
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
+  // the child stops (resumably) when this process dies, even by SIGKILL (kDieWithParentVariable)
+  const std::string parent = std::string(kDieWithParentVariable) + "=" + std::to_string(::getpid());
+  std::vector<char*> env;
+  for (char** e = environ; *e != nullptr; ++e) {
+    if (std::strncmp(*e, kDieWithParentVariable, std::strlen(kDieWithParentVariable)) != 0) env.push_back(*e);
+  }
+  env.push_back(const_cast<char*>(parent.c_str()));
+  env.push_back(nullptr);
   // its own process group: a Ctrl-C at the terminal reaches only the grid, which forwards it
   // once (a child's second signal ends it at once, not resumably)
   posix_spawnattr_t attr;
@@ -98,7 +119,7 @@ pid_t Spawn(const std::vector<std::string>& argv, const std::filesystem::path& l
   posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
   posix_spawnattr_setpgroup(&attr, 0);
   pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0].c_str(), &actions, &attr, args.data(), environ);
+  const int rc = posix_spawn(&pid, argv[0].c_str(), &actions, &attr, args.data(), env.data());
   posix_spawnattr_destroy(&attr);
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) throw Error("cannot start a training process: " + std::string(std::strerror(rc)));
@@ -106,6 +127,14 @@ pid_t Spawn(const std::vector<std::string>& argv, const std::filesystem::path& l
 }
 
 }  // namespace
+
+void StopWithParentGrid() {
+  const char* value = std::getenv(kDieWithParentVariable);
+  if (value == nullptr) return;
+  const pid_t parent = static_cast<pid_t>(std::strtol(value, nullptr, 10));
+  ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (::getppid() != parent) std::raise(SIGTERM);  // the grid died before the request
+}
 
 RunStatuses RunTrainingProcesses(const std::vector<GridRun>& runs, int jobs, const std::vector<std::string>& plugin_dirs,
                                  const std::filesystem::path& log_dir,
@@ -126,6 +155,8 @@ RunStatuses RunTrainingProcesses(const std::vector<GridRun>& runs, int jobs, con
       record(i, "finished", {});
     } else if (states[i] == GridRunState::kBlocked) {
       record(i, "failed", {{"message", "'" + runs[i].dir.string() + "' exists but holds no run (no config.json)"}});
+    } else if (states[i] == GridRunState::kResume && HeldElsewhere(runs[i])) {
+      record(i, "running elsewhere", {{"message", "another safe-rl-bench process holds its lock"}});
     } else {
       record(i, "pending", {});
       queue.push_back(i);

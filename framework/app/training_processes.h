@@ -20,14 +20,24 @@ std::vector<std::string> TrainCommand(const host::GridRun& run, host::GridRunSta
 // `argv` as a shell-quoted `safe-rl-bench ...` line, for dry runs.
 std::string QuotedCommand(const std::vector<std::string>& argv);
 
-// One status object per run: {"run", "dir", "state": finished|failed|stopped|pending|running,
-// and "seconds", "exit_code", "message" where they apply}.
+// The environment variable a training process gets with its grid's pid: `train` then asks
+// the kernel for SIGTERM when that process dies (PR_SET_PDEATHSIG), so a grid killed even
+// by SIGKILL leaves no training process behind; each stops resumably.
+inline constexpr const char* kDieWithParentVariable = "SRL_DIE_WITH_PARENT";
+
+// Arranges SIGTERM for this process when the process named by kDieWithParentVariable dies
+// (at once if it is already gone); does nothing without the variable.
+void StopWithParentGrid();
+
+// One status object per run: {"run", "dir", "state": finished|failed|stopped|pending|running|
+// running elsewhere, and "seconds", "exit_code", "message" where they apply}.
 using RunStatuses = std::vector<nlohmann::json>;
 
 // Runs every run that is not finished and reports after each change through `changed`.
 // SIGINT or SIGTERM stops launching, forwards one SIGINT to each child (which stops
 // resumably) and sets `interrupted`. Finished runs are not touched; a directory that exists
-// without config.json is recorded as failed and left alone.
+// without config.json is recorded as failed and left alone; a started run whose lock another
+// process holds is recorded as running elsewhere and left alone.
 RunStatuses RunTrainingProcesses(const std::vector<host::GridRun>& runs, int jobs,
                                  const std::vector<std::string>& plugin_dirs, const std::filesystem::path& log_dir,
                                  const std::function<void(const RunStatuses&)>& changed, bool& interrupted);

@@ -235,6 +235,45 @@ TEST(GridCli, CtrlCStopsItsRunsResumably) {
   ExpectStoppedResumably(dir);
 }
 
+// A grid killed outright (SIGKILL, no chance to forward anything) leaves no training
+// process behind: each gets SIGTERM from the kernel and stops resumably.
+TEST(GridCli, KillNineOfTheGridStopsItsRunsResumably) {
+  TempDir dir;
+  EXPECT_EQ(InterruptGrid(dir, "kill -s KILL $pid"), 137);
+  const fs::path out = dir / "grid";
+  for (const std::string name : {"cartsafe/ppo/seed-0", "cartsafe/ppo/seed-1"}) {
+    bool stopped = false;
+    for (int i = 0; i < 200 && !stopped; ++i) {  // up to 10 s for the current iteration
+      stopped = ReadText(LogOf(out, name)).find("stopped; continue with") != std::string::npos;
+      if (!stopped) std::system("sleep 0.05");
+    }
+    EXPECT_TRUE(stopped) << name << " outlived its grid:\n" << ReadText(LogOf(out, name));
+    EXPECT_FALSE(fs::exists(out / name / "summary.json")) << name;
+  }
+  const CliResult r = RunGrid(dir / "spec.json", "--dry-run");
+  EXPECT_EQ(CountLines(r.out, "resume "), 2u) << r.out;
+}
+
+// A started run that another process is training is reported as such and left alone.
+TEST(GridCli, ARunLockedElsewhereIsNotRunNorFailed) {
+  TempDir dir;
+  const json spec = Spec(dir, {{"seeds", {0}}, {"algos", {"ppo"}}});
+  const std::string path = WriteSpec(dir, spec);
+  const fs::path run = dir / "grid/cartsafe/ppo/seed-0";
+  ASSERT_EQ(RunCli("train --algo ppo --env cartsafe --seed 0" + SetArgs(kTiny) + "--stop-after 1 --out '" +
+                   run.string() + "'").code, 0);
+  // flock(1) holds the run's lock while the grid looks at it
+  const std::string script = "flock -n '" + (run / ".lock").string() + "' '" + std::string(SRL_CLI_PATH) + "' grid '" +
+                             path + "' </dev/null >'" + (dir / "grid.out") + "' 2>&1";
+  const int status = std::system(script.c_str());
+  ASSERT_TRUE(WIFEXITED(status)) << status;
+  const auto states = StatusByRun(dir / "grid");
+  EXPECT_EQ(states.at("cartsafe/ppo/seed-0")["state"], "running elsewhere") << ReadText(dir / "grid.out");
+  EXPECT_FALSE(fs::exists(run / "summary.json"));
+  ASSERT_EQ(RunGrid(path).code, 0);  // once free, the grid finishes it
+  EXPECT_TRUE(fs::exists(run / "summary.json"));
+}
+
 TEST(GridCli, ADirectoryWithoutARunIsLeftAlone) {
   TempDir dir;
   const std::string spec = WriteSpec(dir, Spec(dir, {{"seeds", {0}}, {"algos", {"ppo"}}}));
