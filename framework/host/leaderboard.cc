@@ -13,6 +13,7 @@
 #include "error.h"
 #include "framework/core/hash.h"
 #include "framework/core/statistics.h"
+#include "json_file.h"
 #include "machine.h"
 #include "srl_commit.h"
 
@@ -43,14 +44,41 @@ class Excluded : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// `text` with every byte outside printable ASCII shown as \xNN, so that a reason quoting
+// a corrupt file stays valid UTF-8 in the leaderboard.
+std::string Printable(const std::string& text) {
+  std::string out;
+  for (const unsigned char c : text) {
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      char hex[5];
+      std::snprintf(hex, sizeof hex, "\\x%02x", c);
+      out += hex;
+    }
+  }
+  return out;
+}
+
 json ReadJsonFile(const std::filesystem::path& path, const char* what) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw Excluded(std::string("no ") + what + " (unfinished run)");
   try {
     return json::parse(ReadFile(path));
   } catch (const json::exception& e) {
-    throw Excluded(std::string("corrupt ") + what + ": " + e.what());
+    throw Excluded(std::string("corrupt ") + what + ": " + Printable(JsonErrorText(e)));
   }
+}
+
+// config.json's provenance strings, which the board copies: absent or strings.
+void CheckProvenance(const json& config) {
+  const auto check = [](const json& object, const char* key, const std::string& where) {
+    if (object.contains(key) && !object[key].is_string()) {
+      throw Excluded("corrupt config.json: " + where + key + " is not a string");
+    }
+  };
+  check(config, "host_commit", "");
+  for (const char* side : {"algo", "env"}) check(config.at(side), "plugin_version", std::string(side) + ".");
 }
 
 // Mean of `key` over the last `window` rows that have it; NaN when none has.
@@ -85,6 +113,7 @@ RunRecord LoadRun(const std::filesystem::path& dir, int window) {
       throw Excluded("corrupt: progress.jsonl has " + std::to_string(rows.size()) + " rows, summary.json says " +
                      std::to_string(iterations) + " iterations");
     }
+    CheckProvenance(r.config);
     r.env = r.config.at("env").at("name").get<std::string>();
     r.algo = r.config.at("algo").at("name").get<std::string>();
     const json& env_config = r.config.at("env").at("config");
@@ -105,7 +134,7 @@ RunRecord LoadRun(const std::filesystem::path& dir, int window) {
       if (!r.summary.at(key).is_number()) throw Excluded(std::string("corrupt summary.json: ") + key + " is not a number");
     }
   } catch (const json::exception& e) {
-    throw Excluded(std::string("corrupt run files: ") + e.what());
+    throw Excluded("corrupt run files: " + Printable(JsonErrorText(e)));
   }
   r.config_hash = [&] {
     char hex[17];
@@ -209,7 +238,9 @@ std::vector<std::filesystem::path> FindRunDirectories(const std::vector<std::fil
     for (auto it = std::filesystem::recursive_directory_iterator(root, ec); it != std::filesystem::recursive_directory_iterator();
          it.increment(ec)) {
       if (ec) throw Error("cannot search '" + root.string() + "': " + ec.message());
-      if (it->is_directory() && std::filesystem::exists(it->path() / "config.json")) {
+      // an entry that cannot be examined (a symlink loop, a dangling link) holds no run
+      std::error_code entry_ec;
+      if (it->is_directory(entry_ec) && std::filesystem::exists(it->path() / "config.json", entry_ec)) {
         dirs.push_back(it->path());
         it.disable_recursion_pending();  // checkpoint/, traces/
       }

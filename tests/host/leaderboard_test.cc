@@ -470,6 +470,41 @@ TEST_F(LeaderboardTest, LeavesOutUnfinishedCorruptAndDuplicateRuns) {
   EXPECT_DOUBLE_EQ((*a)["final_return"]["mean"].get<double>(), 9.0);
 }
 
+// Runs whose files would break the board (invalid UTF-8, provenance of the wrong type) are
+// left out with their reason, and a symlink loop in the folder is passed over: the other
+// runs still make a board that serializes.
+TEST_F(LeaderboardTest, OneCorruptRunNeverSinksTheBoard) {
+  const Fixture f = WriteFixture(root_);
+  RunSpec good = GroupASeed(0);
+  good.seed = 20;
+  WriteRun(root_ / "odd" / "utf8", good);
+  std::string config = ReadFile(root_ / "odd" / "utf8" / "config.json");
+  config.insert(config.find("aaa111"), "\xff\xfe");  // inside the host_commit string
+  WriteText(root_ / "odd" / "utf8" / "config.json", config);
+  good.seed = 21;
+  WriteRun(root_ / "odd" / "commit", good);
+  json doc = json::parse(ReadFile(root_ / "odd" / "commit" / "config.json"));
+  doc["host_commit"] = 12345;
+  WriteText(root_ / "odd" / "commit" / "config.json", doc.dump());
+  good.seed = 22;
+  WriteRun(root_ / "odd" / "version", good);
+  doc = json::parse(ReadFile(root_ / "odd" / "version" / "config.json"));
+  doc["env"]["plugin_version"] = json::array({1, 0});
+  WriteText(root_ / "odd" / "version" / "config.json", doc.dump());
+  fs::create_directory_symlink(root_ / "odd" / "loop", root_ / "odd" / "loop");  // points at itself
+
+  const json board = BuildLeaderboard(FindRunDirectories({root_}), WindowTwo());
+  EXPECT_NO_THROW(board.dump());
+  std::map<std::string, std::string> reasons;
+  for (const json& e : board["excluded"]) reasons[e["dir"].get<std::string>()] = e["reason"].get<std::string>();
+  EXPECT_NE(reasons[(root_ / "odd" / "utf8").string()].find("corrupt config.json"), std::string::npos);
+  EXPECT_NE(reasons[(root_ / "odd" / "utf8").string()].find("\\xff"), std::string::npos);
+  EXPECT_EQ(reasons[(root_ / "odd" / "commit").string()], "corrupt config.json: host_commit is not a string");
+  EXPECT_EQ(reasons[(root_ / "odd" / "version").string()], "corrupt config.json: env.plugin_version is not a string");
+  EXPECT_EQ(board["excluded"].size(), f.left_out.size() + 3);
+  EXPECT_EQ(board["groups"].size(), 4u);  // as without the odd runs
+}
+
 TEST_F(LeaderboardTest, WindowOptionApplies) {
   WriteFixture(root_);
   LeaderboardOptions o;
