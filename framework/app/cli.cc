@@ -91,17 +91,10 @@ json UserConfig(const TrainArgs& a) {
   for (const std::string& s : a.sets) {
     const size_t eq = s.find('=');
     if (eq == std::string::npos || eq == 0) throw Error("--set '" + s + "' is not key=value");
-    const std::string key = s.substr(0, eq);
-    const json value = host::ParseSetValue(s.substr(eq + 1));
-    const size_t dot = key.find('.');
-    if (dot != std::string::npos) {
-      const std::string scope = key.substr(0, dot);
-      if (scope != "algo" && scope != "env") {
-        throw Error("--set '" + s + "': a dotted key must start with 'algo.' or 'env.'");
-      }
-      user[scope][key.substr(dot + 1)] = value;
-    } else {
-      user[key] = value;
+    try {
+      host::ApplySetting(user, s.substr(0, eq), host::ParseSetValue(s.substr(eq + 1)));
+    } catch (const Error& e) {
+      throw Error("--set '" + s + "': " + e.what());
     }
   }
   // --seed and --iterations: exact integers, range-checked with the other host keys

@@ -21,10 +21,7 @@ int RunGrid(const std::string& spec_path, int jobs, bool dry_run, const std::vec
   const json spec = host::ReadJsonFileStrictly(spec_path, "grid spec");
   const std::filesystem::path cwd = std::filesystem::current_path();
   const std::vector<GridRun> runs = host::ExpandGrid(spec, cwd);
-  for (const GridRun& run : runs) {  // unknown names fail here, before anything starts
-    registry.Find(SRL_KIND_ALGORITHM, run.algo);
-    registry.Find(SRL_KIND_ENVIRONMENT, run.env);
-  }
+  CheckRuns(runs, registry);  // unknown names, bad settings and changed runs fail before anything starts
   const std::filesystem::path out = host::GridOutput(spec, cwd);
 
   std::vector<GridRunState> states;

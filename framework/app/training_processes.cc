@@ -19,7 +19,9 @@
 
 #include "framework/host/checkpoint.h"
 #include "framework/host/error.h"
+#include "framework/host/json_file.h"
 #include "framework/host/run_directory.h"
+#include "framework/host/run_setup.h"
 
 extern char** environ;
 
@@ -42,6 +44,36 @@ std::vector<std::string> TrainCommand(const GridRun& run, GridRunState state, co
   for (const auto& [key, value] : run.sets) argv.insert(argv.end(), {"--set", key + "=" + value.dump()});
   argv.insert(argv.end(), {"--out", run.dir.string()});
   return argv;
+}
+
+void CheckRuns(const std::vector<GridRun>& runs, const host::PluginRegistry& registry) {
+  std::string mismatches;
+  size_t count = 0;
+  for (const GridRun& run : runs) {
+    host::RunSetup setup;
+    try {
+      setup = host::ResolveRunSetup(registry, run.algo, run.env, host::GridRunUserConfig(run));
+    } catch (const Error& e) {
+      throw Error("run '" + run.name + "': " + e.what());
+    }
+    const GridRunState state = host::StateOf(run);
+    if (state != GridRunState::kFinished && state != GridRunState::kResume) continue;
+    const std::filesystem::path config = run.dir / "config.json";
+    std::string difference;
+    try {
+      difference = host::RecordedConfigMismatch(host::ReadJsonFileStrictly(config, "config.json"), setup);
+    } catch (const Error& e) {
+      difference = e.what();
+    }
+    if (!difference.empty()) {
+      ++count;
+      mismatches += "\n  " + run.dir.string() + ": " + difference;
+    }
+  }
+  if (count > 0) {
+    throw Error(std::to_string(count) + " run director" + (count == 1 ? "y differs" : "ies differ") +
+                " from the spec (move them away, or change the spec back):" + mismatches);
+  }
 }
 
 std::string QuotedCommand(const std::vector<std::string>& argv) {

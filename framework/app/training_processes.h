@@ -11,12 +11,18 @@
 #include <vector>
 
 #include "framework/host/grid_spec.h"
+#include "framework/host/plugin_registry.h"
 
 namespace srl::app {
 
 // The command line that trains `run` from `state` (kNew or kResume).
 std::vector<std::string> TrainCommand(const host::GridRun& run, host::GridRunState state,
                                       const std::vector<std::string>& plugin_dirs);
+// Resolves every run's configuration as `train` would (so a bad setting of a spec is
+// refused before anything starts) and compares each run already on disk with it. Throws
+// Error naming the first bad setting, or every run whose config.json differs.
+void CheckRuns(const std::vector<host::GridRun>& runs, const host::PluginRegistry& registry);
+
 // `argv` as a shell-quoted `safe-rl-bench ...` line, for dry runs.
 std::string QuotedCommand(const std::vector<std::string>& argv);
 

@@ -154,8 +154,14 @@ int RunTune(const std::string& spec_path, int jobs, const std::vector<std::strin
             const host::PluginRegistry& registry) {
   const json doc = host::ReadJsonFileStrictly(spec_path, "tune spec");
   const host::TuneSpec spec = host::ParseTuneSpec(doc, std::filesystem::current_path());
-  registry.Find(SRL_KIND_ALGORITHM, spec.algo);
-  registry.Find(SRL_KIND_ENVIRONMENT, spec.env);
+  // every setting, at the start and at both corners of the box, is checked before any run
+  std::vector<double> init, lowest, highest;
+  for (const host::TuneParameter& p : spec.parameters) {
+    init.push_back(p.init);
+    lowest.push_back(p.min);
+    highest.push_back(p.max);
+  }
+  for (const std::vector<double>& point : {init, lowest, highest}) CheckRuns(host::TunePointRuns(spec, point), registry);
   std::filesystem::create_directories(spec.out);
 
   const auto n = static_cast<unsigned>(spec.parameters.size());

@@ -4,6 +4,7 @@
 #include <set>
 
 #include "error.h"
+#include "run_setup.h"
 
 namespace srl::host {
 namespace {
@@ -143,6 +144,13 @@ std::vector<GridRun> ExpandGrid(const nlohmann::json& spec, const std::filesyste
     }
   }
   return runs;
+}
+
+nlohmann::json GridRunUserConfig(const GridRun& run) {
+  nlohmann::json user = nlohmann::json::object();
+  for (const auto& [key, value] : run.sets) ApplySetting(user, key, value);
+  user["seed"] = run.seed;
+  return user;
 }
 
 GridRunState StateOf(const GridRun& run) {

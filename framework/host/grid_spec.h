@@ -38,6 +38,9 @@ std::vector<GridRun> ExpandGrid(const nlohmann::json& spec, const std::filesyste
 std::filesystem::path GridOutput(const nlohmann::json& spec, const std::filesystem::path& base);
 
 GridRunState StateOf(const GridRun& run);
+
+// The user configuration `safe-rl-bench train` builds from the run's seed and settings.
+nlohmann::json GridRunUserConfig(const GridRun& run);
 const char* StateName(GridRunState state);
 
 }  // namespace srl::host

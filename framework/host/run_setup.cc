@@ -34,4 +34,43 @@ RunSetup ResolveRunSetup(const PluginRegistry& registry, const std::string& algo
   return setup;
 }
 
+void ApplySetting(nlohmann::json& user, const std::string& key, const nlohmann::json& value) {
+  const size_t dot = key.find('.');
+  if (dot == std::string::npos) {
+    user[key] = value;
+    return;
+  }
+  const std::string scope = key.substr(0, dot);
+  if (scope != "algo" && scope != "env") throw Error("setting '" + key + "': a dotted key must start with 'algo.' or 'env.'");
+  user[scope][key.substr(dot + 1)] = value;
+}
+
+std::string RecordedConfigMismatch(const nlohmann::json& config_doc, const RunSetup& setup) {
+  std::string differences;
+  const auto note = [&](const std::string& key, const nlohmann::json& recorded, const nlohmann::json& now) {
+    differences += (differences.empty() ? "" : "; ") + key + ": recorded " + recorded.dump() + ", now " + now.dump();
+  };
+  const auto compare = [&](const std::string& scope, const nlohmann::json& recorded, const nlohmann::json& now) {
+    if (!recorded.is_object()) return note(scope, recorded, now);
+    for (const auto& [key, value] : now.items()) {
+      if (key == "threads") continue;  // changes nothing a run computes
+      if (recorded.contains(key) && recorded[key] != value) note(scope + "." + key, recorded[key], value);
+    }
+  };
+  try {
+    if (config_doc.at("algo").at("name") != setup.algo.component->name) {
+      note("algo", config_doc["algo"]["name"], setup.algo.component->name);
+    }
+    if (config_doc.at("env").at("name") != setup.env.component->name) {
+      note("env", config_doc["env"]["name"], setup.env.component->name);
+    }
+    compare("host", config_doc.at("host"), setup.host);
+    compare("algo", config_doc.at("algo").at("config"), setup.algo_config);
+    compare("env", config_doc.at("env").at("config"), setup.env_config);
+  } catch (const nlohmann::json::exception&) {
+    return "its config.json lacks the algo, env or host sections";
+  }
+  return differences;
+}
+
 }  // namespace srl::host

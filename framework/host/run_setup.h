@@ -23,6 +23,15 @@ struct RunSetup {
 RunSetup ResolveRunSetup(const PluginRegistry& registry, const std::string& algo, const std::string& env,
                          nlohmann::json user);
 
+// Puts one --set setting into a user configuration: `key` is a host key, "algo.KEY" or
+// "env.KEY". Throws Error for another dotted prefix.
+void ApplySetting(nlohmann::json& user, const std::string& key, const nlohmann::json& value);
+
+// How a run's recorded config.json differs from `setup`: "" when it agrees, else the
+// differing keys with both values ("host.gamma: recorded 0.99, now 0.9; ..."). Keys the
+// recorded run lacks (it predates them) are not compared.
+std::string RecordedConfigMismatch(const nlohmann::json& config_doc, const RunSetup& setup);
+
 }  // namespace srl::host
 
 #endif  // SRL_HOST_RUN_SETUP_H_

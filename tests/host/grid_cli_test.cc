@@ -170,10 +170,11 @@ TEST(GridCli, ResumesAnInterruptedRunExactly) {
 
 TEST(GridCli, AFailingRunIsRecordedWhileTheOthersFinish) {
   TempDir dir;
-  const json broken = {{"name", "focops"}, {"label", "broken"}, {"set", {{"algo.no_such_key", 1}}}};
-  const std::string spec = WriteSpec(dir, Spec(dir, {{"algos", {"ppo", broken}}}));
+  // bad_env turns its observation into NaN after 5 steps: that run fails while training
+  const json broken = {{"name", "bad_env"}, {"label", "broken"}, {"set", {{"env.after", 5}}}};
+  const std::string spec = WriteSpec(dir, Spec(dir, {{"envs", {"cartsafe", broken}}, {"algos", {"ppo"}}}));
   const fs::path out = dir / "grid";
-  const CliResult r = RunGrid(spec, "--jobs 2");
+  const CliResult r = RunCli("--plugin-dir '" + std::string(SRL_TEST_BAD_PLUGIN_DIR) + "' grid '" + spec + "' --jobs 2");
   EXPECT_EQ(r.code, 1) << r.out << r.err;
   EXPECT_NE(r.err.find("2 of 4 runs did not finish"), std::string::npos) << r.err;
   const std::map<std::string, json> status = StatusByRun(out);
@@ -181,14 +182,41 @@ TEST(GridCli, AFailingRunIsRecordedWhileTheOthersFinish) {
     EXPECT_EQ(status.at(name)["state"], "finished") << name;
     EXPECT_TRUE(fs::exists(out / name / "summary.json")) << name;
   }
-  for (const char* name : {"cartsafe/broken/seed-0", "cartsafe/broken/seed-1"}) {
+  for (const char* name : {"broken/ppo/seed-0", "broken/ppo/seed-1"}) {
     EXPECT_EQ(status.at(name)["state"], "failed") << name;
     EXPECT_EQ(status.at(name)["exit_code"], 1) << name;
-    EXPECT_NE(status.at(name).value("message", "").find("algorithm 'focops' has no configuration key 'no_such_key'"),
-              std::string::npos)
+    EXPECT_NE(status.at(name).value("message", "").find("returned a non-finite observation"), std::string::npos)
         << status.at(name).dump();
   }
-  EXPECT_NE(ReadText(out / "logs/cartsafe+broken+seed-0.log").find("no_such_key"), std::string::npos);
+  EXPECT_NE(ReadText(out / "logs/broken+ppo+seed-0.log").find("non-finite observation"), std::string::npos);
+}
+
+// A setting no schema knows is refused for the whole grid before any run starts.
+TEST(GridCli, BadSettingsAreRefusedBeforeAnythingStarts) {
+  TempDir dir;
+  const json broken = {{"name", "focops"}, {"label", "broken"}, {"set", {{"algo.no_such_key", 1}}}};
+  const std::string spec = WriteSpec(dir, Spec(dir, {{"algos", {"ppo", broken}}}));
+  const CliResult r = RunGrid(spec, "--jobs 2");
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_NE(r.err.find("run 'cartsafe/broken/seed-0': algorithm 'focops' has no configuration key 'no_such_key'"),
+            std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(fs::path(dir / "grid") / "cartsafe")) << "a run started";
+}
+
+// A finished run whose recorded configuration is not the spec's (the spec was edited, or
+// another run sits at its path) is reported, not counted as finished.
+TEST(GridCli, RunsThatDifferFromTheSpecAreReported) {
+  TempDir dir;
+  const std::string spec = WriteSpec(dir, Spec(dir, {{"seeds", {0}}, {"algos", {"ppo"}}}));
+  ASSERT_EQ(RunGrid(spec).code, 0);
+  json edited = Spec(dir, {{"seeds", {0}}, {"algos", {"ppo"}}});
+  edited["set"]["gamma"] = 0.9;
+  WriteSpec(dir, edited);
+  const CliResult r = RunGrid(spec);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("1 run directory differs from the spec"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("cartsafe/ppo/seed-0: host.gamma: recorded 0.99, now 0.9"), std::string::npos) << r.err;
+  EXPECT_NE(RunGrid(spec, "--dry-run").code, 0);  // a dry run says so too
 }
 
 // Starts a grid of two long runs in a session of its own, waits until both are training,
