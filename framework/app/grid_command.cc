@@ -7,6 +7,7 @@
 #include "framework/host/error.h"
 #include "framework/host/grid_spec.h"
 #include "framework/host/json_file.h"
+#include "framework/host/run_directory.h"
 #include "training_processes.h"
 
 namespace srl::app {
@@ -39,6 +40,8 @@ int RunGrid(const std::string& spec_path, int jobs, bool dry_run, const std::vec
     return 0;
   }
 
+  std::filesystem::create_directories(out);
+  const host::RunLock lock(host::RunPaths{out});  // one grid at a time writes grid-status.json
   bool interrupted = false;
   const RunStatuses status = RunTrainingProcesses(
       runs, jobs, plugin_dirs, out / "logs",

@@ -12,6 +12,7 @@
 #include "framework/host/error.h"
 #include "framework/host/json_file.h"
 #include "framework/host/leaderboard.h"
+#include "framework/host/run_directory.h"
 #include "framework/host/tune_spec.h"
 #include "training_processes.h"
 
@@ -163,6 +164,7 @@ int RunTune(const std::string& spec_path, int jobs, const std::vector<std::strin
   }
   for (const std::vector<double>& point : {init, lowest, highest}) CheckRuns(host::TunePointRuns(spec, point), registry);
   std::filesystem::create_directories(spec.out);
+  const host::RunLock lock(host::RunPaths{spec.out});  // one search at a time writes tune.json
 
   const auto n = static_cast<unsigned>(spec.parameters.size());
   nlopt::opt opt(spec.method == "cobyla" ? nlopt::LN_COBYLA : nlopt::LN_BOBYQA, n);

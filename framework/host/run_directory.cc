@@ -118,7 +118,7 @@ RunLock::RunLock(const RunPaths& paths) {
   if (fd_ < 0) throw Error("cannot open '" + file.string() + "': " + std::strerror(errno));
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     ::close(fd_);
-    throw Error("run directory '" + paths.root.string() + "' is in use by another safe-rl-bench process");
+    throw Error("'" + paths.root.string() + "' is in use by another safe-rl-bench process");
   }
 }
 

@@ -60,8 +60,9 @@ void SyncDirectory(const std::filesystem::path& dir);
 // Fails unless `root` holds a config and a checkpoint to resume from.
 void CheckResumable(const RunPaths& paths);
 
-// An exclusive advisory lock on a run directory, held while a process writes into it, so
-// that two processes never train into the same run.
+// An exclusive advisory lock (flock on DIR/.lock) on a run directory, held while a process
+// writes into it, so that two processes never train into the same run; grid and tune hold
+// one on their output folder likewise.
 class RunLock {
  public:
   // Throws Error if another process holds the lock.

@@ -302,6 +302,21 @@ TEST(GridCli, ARunLockedElsewhereIsNotRunNorFailed) {
   EXPECT_TRUE(fs::exists(run / "summary.json"));
 }
 
+// Two grids on one output folder would overwrite each other's status: the second is refused.
+TEST(GridCli, ASecondGridOnTheSameOutputIsRefused) {
+  TempDir dir;
+  const std::string spec = WriteSpec(dir, Spec(dir, {{"seeds", {0}}, {"algos", {"ppo"}}}));
+  fs::create_directories(fs::path(dir / "grid"));
+  const std::string script = "flock -n '" + (dir / "grid/.lock") + "' '" + std::string(SRL_CLI_PATH) + "' grid '" + spec +
+                             "' </dev/null >'" + (dir / "grid.out") + "' 2>&1";
+  const int status = std::system(script.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  EXPECT_NE(ReadText(dir / "grid.out").find("is in use by another safe-rl-bench process"), std::string::npos)
+      << ReadText(dir / "grid.out");
+  EXPECT_FALSE(fs::exists(fs::path(dir / "grid") / "cartsafe"));
+}
+
 TEST(GridCli, ADirectoryWithoutARunIsLeftAlone) {
   TempDir dir;
   const std::string spec = WriteSpec(dir, Spec(dir, {{"seeds", {0}}, {"algos", {"ppo"}}}));
