@@ -201,11 +201,18 @@ RunStatuses RunTrainingProcesses(const std::vector<GridRun>& runs, int jobs, con
 
   // without SA_RESTART (which std::signal sets), so that waitpid returns EINTR and the signal
   // is forwarded at once rather than when some run ends
-  struct sigaction action = {};
+  struct sigaction action = {}, old_int = {}, old_term = {};
   action.sa_handler = OnGridSignal;
   sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
+  sigaction(SIGINT, &action, &old_int);
+  sigaction(SIGTERM, &action, &old_term);
+  struct RestoreHandlers {  // the caller's (tune's) handlers are back when the runs are done
+    const struct sigaction &old_int, &old_term;
+    ~RestoreHandlers() {
+      sigaction(SIGINT, &old_int, nullptr);
+      sigaction(SIGTERM, &old_term, nullptr);
+    }
+  } restore{old_int, old_term};
   std::map<pid_t, Child> running;
   size_t next = 0, done = 0;
   bool forwarded = false;

@@ -3,6 +3,8 @@
 #include <nlopt.hpp>
 
 #include <algorithm>
+#include <atomic>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -131,20 +133,42 @@ double Guarded(Callback& c, F&& f) {
   throw nlopt::forced_stop();
 }
 
-double Objective(unsigned, const double* x, double*, void* data) {
+// Set by SIGINT or SIGTERM between training processes (during them, the grid's handler
+// stops the runs and Search::Evaluate reports it); also stops NLopt wherever it is.
+std::atomic<bool> g_tune_interrupted{false};
+nlopt::opt* g_tune_opt = nullptr;
+void OnTuneSignal(int) {
+  g_tune_interrupted = true;
+  if (g_tune_opt != nullptr) g_tune_opt->force_stop();
+}
+
+// NLopt searches the unit box; u_i in [0, 1] is the parameter min_i + u_i (max_i - min_i),
+// so that parameters of any scale get steps of the same size.
+std::vector<double> FromUnitBox(const host::TuneSpec& spec, const double* u) {
+  std::vector<double> x(spec.parameters.size());
+  for (size_t i = 0; i < x.size(); ++i) {
+    const host::TuneParameter& p = spec.parameters[i];
+    x[i] = p.min + u[i] * (p.max - p.min);
+  }
+  return x;
+}
+
+double Objective(unsigned, const double* u, double*, void* data) {
   auto& c = *static_cast<Callback*>(data);
   return Guarded(c, [&] {
-    const Evaluation& e = c.search->Evaluate(std::vector<double>(x, x + c.spec->parameters.size()));
+    if (g_tune_interrupted) throw Search::Interrupted();
+    const Evaluation& e = c.search->Evaluate(FromUnitBox(*c.spec, u));
     // COBYLA keeps the limit as a constraint; BOBYQA has only bounds, so it pays for excess cost
     return c.spec->method == "cobyla" ? e.final_return
                                       : e.final_return - c.spec->penalty * std::max(0.0, e.final_cost - e.cost_limit);
   });
 }
 
-double CostConstraint(unsigned, const double* x, double*, void* data) {
+double CostConstraint(unsigned, const double* u, double*, void* data) {
   auto& c = *static_cast<Callback*>(data);
   return Guarded(c, [&] {
-    const Evaluation& e = c.search->Evaluate(std::vector<double>(x, x + c.spec->parameters.size()));
+    if (g_tune_interrupted) throw Search::Interrupted();
+    const Evaluation& e = c.search->Evaluate(FromUnitBox(*c.spec, u));
     return e.final_cost - e.cost_limit;  // <= 0: within the limit
   });
 }
@@ -168,30 +192,42 @@ int RunTune(const std::string& spec_path, int jobs, const std::vector<std::strin
 
   const auto n = static_cast<unsigned>(spec.parameters.size());
   nlopt::opt opt(spec.method == "cobyla" ? nlopt::LN_COBYLA : nlopt::LN_BOBYQA, n);
-  std::vector<double> lower, upper, step, x;
-  for (const host::TuneParameter& p : spec.parameters) {
-    lower.push_back(p.min);
-    upper.push_back(p.max);
-    step.push_back((p.max - p.min) / 4.0);
-    x.push_back(p.init);
-  }
-  opt.set_lower_bounds(lower);
-  opt.set_upper_bounds(upper);
-  opt.set_initial_step(step);
+  std::vector<double> x;
+  for (const host::TuneParameter& p : spec.parameters) x.push_back((p.init - p.min) / (p.max - p.min));
+  opt.set_lower_bounds(std::vector<double>(n, 0.0));
+  opt.set_upper_bounds(std::vector<double>(n, 1.0));
+  opt.set_initial_step(std::vector<double>(n, 0.25));
   opt.set_maxeval(spec.max_evaluations);
-  opt.set_xtol_rel(1e-3);  // points closer than the 6-digit rounding are the same runs anyway
+  if (spec.max_seconds > 0) opt.set_maxtime(spec.max_seconds);
+  opt.set_xtol_abs(std::vector<double>(n, 1e-6));  // finer than the 6-digit rounding of a point
 
   Search search(spec, spec_path, jobs, plugin_dirs);
   Callback callback{&search, &spec, "", false};
   opt.set_max_objective(&Objective, &callback);
   if (spec.method == "cobyla") opt.add_inequality_constraint(&CostConstraint, &callback, 0.0);
   std::string outcome;
+  g_tune_interrupted = false;
+  g_tune_opt = &opt;
+  struct sigaction action = {}, old_int = {}, old_term = {};
+  action.sa_handler = OnTuneSignal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, &old_int);
+  sigaction(SIGTERM, &action, &old_term);
+  const auto restore = [&] {
+    g_tune_opt = nullptr;
+    sigaction(SIGINT, &old_int, nullptr);
+    sigaction(SIGTERM, &old_term, nullptr);
+  };
   try {
     double best = 0.0;
     const nlopt::result result = opt.optimize(x, best);
-    outcome = "finished (NLopt result " + std::to_string(static_cast<int>(result)) + ")";
+    restore();
+    outcome = result == nlopt::MAXTIME_REACHED
+                  ? "stopped at max_seconds"
+                  : "finished (NLopt result " + std::to_string(static_cast<int>(result)) + ")";
   } catch (const nlopt::forced_stop&) {
-    if (callback.interrupted) {
+    restore();
+    if (callback.interrupted || g_tune_interrupted) {
       search.Write("interrupted");
       std::fprintf(stderr, "tune: interrupted; run the same command again to continue\n");
       return 130;
@@ -199,7 +235,11 @@ int RunTune(const std::string& spec_path, int jobs, const std::vector<std::strin
     search.Write("failed: " + callback.error);
     throw Error(callback.error);
   } catch (const nlopt::roundoff_limited&) {
+    restore();
     outcome = "finished (NLopt: roundoff limited)";
+  } catch (...) {
+    restore();
+    throw;
   }
   search.Write(outcome);
   std::printf("tune: %s after %zu evaluations; see %s\n", outcome.c_str(), search.log().size(),

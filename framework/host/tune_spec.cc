@@ -24,6 +24,8 @@ double Number(const nlohmann::json& object, const char* key, const std::string& 
   return x;
 }
 
+constexpr double kMaxTuneBound = 1e9;
+
 }  // namespace
 
 double RoundForTuning(double x) { return std::stod(ValueText(x)); }
@@ -32,7 +34,7 @@ TuneSpec ParseTuneSpec(const nlohmann::json& spec, const std::filesystem::path& 
   if (!spec.is_object()) throw Error("tune spec must be a JSON object");
   if (spec.value("format", "") != kFormat) throw Error(std::string("tune spec: \"format\" must be \"") + kFormat + "\"");
   static const char* const kKnown[] = {"format", "description", "out", "algo", "env", "seeds", "set",
-                                       "parameters", "method", "max_evaluations", "penalty"};
+                                       "parameters", "method", "max_evaluations", "max_seconds", "penalty"};
   for (const auto& [k, v] : spec.items()) {
     if (std::find(std::begin(kKnown), std::end(kKnown), k) == std::end(kKnown)) {
       throw Error("tune spec has unknown key \"" + k + "\"");
@@ -67,6 +69,14 @@ TuneSpec ParseTuneSpec(const nlohmann::json& spec, const std::filesystem::path& 
     if (!(p.min < p.max) || p.init < p.min || p.init > p.max) {
       throw Error(where + " needs min < max and init within [min, max]");
     }
+    // the search works in [0, 1] per parameter; beyond this, 6-digit points lose the span
+    if (std::abs(p.min) > kMaxTuneBound || std::abs(p.max) > kMaxTuneBound) {
+      throw Error(where + " has bounds [" + ValueText(p.min) + ", " + ValueText(p.max) +
+                  "]; tune bounds must lie within +-1e9 (search a log-scaled key instead)");
+    }
+    if (RoundForTuning(p.min) == RoundForTuning(p.max)) {
+      throw Error(where + " has bounds that are equal at 6 significant digits");
+    }
     t.parameters.push_back(p);
   }
   t.method = spec.value("method", "cobyla");
@@ -81,6 +91,10 @@ TuneSpec ParseTuneSpec(const nlohmann::json& spec, const std::filesystem::path& 
     t.max_evaluations = spec["max_evaluations"].get<int>();
   }
   if (spec.contains("penalty")) t.penalty = Number(spec, "penalty", "tune spec");
+  if (spec.contains("max_seconds")) {
+    t.max_seconds = Number(spec, "max_seconds", "tune spec");
+    if (!(t.max_seconds > 0)) throw Error("tune spec: \"max_seconds\" must be positive");
+  }
   return t;
 }
 

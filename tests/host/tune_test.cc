@@ -4,6 +4,9 @@
 // search is run again.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -68,6 +71,14 @@ TEST(TuneSpec, RefusesBadSpecsNamingTheProblem) {
   EXPECT_NE(RefusalOf({{"method", "bobyqa"}, {"parameters", {{"algo.nu_max", nullptr}}}}).find("at least 2"),
             std::string::npos);
   EXPECT_NE(RefusalOf({{"max_evaluations", 0}}).find("max_evaluations"), std::string::npos);
+  // a span no 6-digit search can cover (COBYLA spun on [1, 1e200])
+  EXPECT_NE(RefusalOf({{"parameters", {{"algo.lambda", {{"min", 1.0}, {"max", 1e200}, {"init", 1.5}}}}}})
+                .find("tune bounds must lie within +-1e9"),
+            std::string::npos);
+  EXPECT_NE(RefusalOf({{"parameters", {{"algo.lambda", {{"min", 1.0}, {"max", 1.0000001}, {"init", 1.0}}}}}})
+                .find("equal at 6 significant digits"),
+            std::string::npos);
+  EXPECT_NE(RefusalOf({{"max_seconds", 0}}).find("\"max_seconds\" must be positive"), std::string::npos);
 }
 
 TEST(TuneSpec, PointsAreRoundedToSixDigitsAndLaidOutPerSeed) {
@@ -120,6 +131,49 @@ TEST(TuneCli, SearchesWithOrdinaryRunsAndReplaysThemWhenRunAgain) {
   }
   EXPECT_EQ(fs::last_write_time(fs::path(evals[0]["runs"][0].get<std::string>()) / "summary.json"), mtime);
   EXPECT_NE(second.out.find("0 to run or resume, 2 finished"), std::string::npos) << second.out;
+}
+
+// A long search (tiny runs, many evaluations) for the stop tests, written to <dir>/spec.json.
+std::string LongSearch(const TempDir& dir, const json& patch) {
+  json spec = Spec({{"seeds", {0}}, {"max_evaluations", 500}});
+  spec.merge_patch(patch);
+  spec["out"] = dir / "tune";
+  const std::string path = dir / "spec.json";
+  std::ofstream(path) << spec.dump();
+  return path;
+}
+
+// SIGTERM stops the search wherever it is (in NLopt, between runs or in a run) and leaves
+// tune.json consistent, marked interrupted.
+TEST(TuneCli, ASignalStopsTheSearchAndLeavesTuneJsonConsistent) {
+  TempDir dir;
+  const std::string path = LongSearch(dir, json::object());
+  const std::string tune_json = dir / "tune/tune.json";
+  const std::string script = "'" + std::string(SRL_CLI_PATH) + "' tune '" + path + "' </dev/null >/dev/null 2>&1 & pid=$!; "
+                             "i=0; while [ $i -lt 600 ] && ! grep -q '\"evaluation\": 2' '" + tune_json +
+                             "' 2>/dev/null; do sleep 0.05; i=$((i+1)); done; kill -s TERM $pid; wait $pid; exit $?";
+  const int status = std::system(script.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  const json result = json::parse(ReadText(tune_json));
+  EXPECT_EQ(result["state"], "interrupted");
+  EXPECT_GE(result["evaluations"].size(), 2u);
+  EXPECT_LT(result["evaluations"].size(), 500u);
+}
+
+// max_seconds bounds the search's wall time: with evaluations longer than the budget, the
+// search stops after the first ones instead of converging.
+TEST(TuneCli, MaxSecondsEndsTheSearch) {
+  TempDir dir;
+  const std::string path = LongSearch(dir, {{"max_seconds", 0.2}, {"set", {{"iterations", 10}}}});
+  const auto start = std::chrono::steady_clock::now();
+  const CliResult r = RunCli("tune '" + path + "'");
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json result = json::parse(ReadText(dir / "tune/tune.json"));
+  EXPECT_EQ(result["state"], "stopped at max_seconds");
+  EXPECT_LT(result["evaluations"].size(), 10u);  // not the 500 it was allowed
+  EXPECT_LT(seconds, 60.0);
 }
 
 TEST(TuneCli, RefusesAnUnknownAlgorithmBeforeTraining) {
