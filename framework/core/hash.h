@@ -7,8 +7,10 @@
 
 namespace srl {
 
-inline uint64_t Fnv1a64(std::string_view bytes) {
-  uint64_t h = 0xcbf29ce484222325ULL;
+inline constexpr uint64_t kFnv1a64Start = 0xcbf29ce484222325ULL;
+
+// The hash of `bytes`; pass the hash of what came before as `h` to hash a stream in pieces.
+inline uint64_t Fnv1a64(std::string_view bytes, uint64_t h = kFnv1a64Start) {
   for (unsigned char c : bytes) {
     h ^= c;
     h *= 0x100000001b3ULL;

@@ -15,7 +15,8 @@
 namespace srl::host {
 namespace {
 
-constexpr std::string_view kMagic = "SRLCKPT2";
+// format 3 binds the checkpoint to its run (configuration, progress hashes)
+constexpr std::string_view kMagic = "SRLCKPT3";
 
 }  // namespace
 
@@ -43,7 +44,7 @@ std::string UnsealCheckpoint(const std::string& sealed, const std::string& file)
     throw Error("'" + file + "' is not a safe-rl-bench checkpoint");
   }
   if (sealed.compare(0, kMagic.size(), kMagic) != 0) {
-    // format 1 held double-precision networks
+    // format 1 held double-precision networks, format 2 no binding to its run
     throw Error("checkpoint '" + file + "' has format " + sealed.substr(0, kMagic.size()) + "; this build reads " +
                 std::string(kMagic) + " (resume it with the build that wrote it)");
   }

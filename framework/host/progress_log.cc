@@ -5,7 +5,8 @@
 namespace srl::host {
 namespace {
 
-void CutTo(const std::filesystem::path& path, uint64_t size) {
+// Cuts `path` to `size` bytes and checks that they hash to `hash`.
+void CutTo(const std::filesystem::path& path, uint64_t size, uint64_t hash) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) {
     if (size == 0) return;
@@ -16,6 +17,17 @@ void CutTo(const std::filesystem::path& path, uint64_t size) {
   }
   std::filesystem::resize_file(path, size, ec);
   if (ec) throw Error("cannot truncate '" + path.string() + "': " + ec.message());
+  std::ifstream in(path, std::ios::binary);
+  std::string chunk(1 << 16, '\0');
+  uint64_t h = kFnv1a64Start;
+  while (in) {
+    in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+    h = Fnv1a64(std::string_view(chunk.data(), static_cast<size_t>(in.gcount())), h);
+  }
+  if (h != hash) {
+    throw Error("'" + path.string() + "' differs from what its checkpoint recorded (rows before the checkpoint "
+                "were changed); the run cannot be continued exactly");
+  }
 }
 
 std::string CsvField(const nlohmann::ordered_json& v) {
@@ -26,44 +38,41 @@ std::string CsvField(const nlohmann::ordered_json& v) {
 
 }  // namespace
 
-ProgressLog::ProgressLog(const std::filesystem::path& run_dir, uint64_t jsonl_size, uint64_t csv_size,
-                         std::vector<std::string> columns)
-    : jsonl_path_(run_dir / "progress.jsonl"),
-      csv_path_(run_dir / "progress.csv"),
-      jsonl_size_(jsonl_size),
-      csv_size_(csv_size),
-      columns_(std::move(columns)) {
-  CutTo(jsonl_path_, jsonl_size);
-  CutTo(csv_path_, csv_size);
+ProgressLog::ProgressLog(const std::filesystem::path& run_dir, ProgressState from)
+    : jsonl_path_(run_dir / "progress.jsonl"), csv_path_(run_dir / "progress.csv"), state_(std::move(from)) {
+  CutTo(jsonl_path_, state_.jsonl_size, state_.jsonl_hash);
+  CutTo(csv_path_, state_.csv_size, state_.csv_hash);
   jsonl_.open(jsonl_path_, std::ios::app | std::ios::binary);
   csv_.open(csv_path_, std::ios::app | std::ios::binary);
   if (!jsonl_ || !csv_) throw Error("cannot open the progress files in '" + run_dir.string() + "'");
 }
 
-void ProgressLog::Write(std::ofstream& out, const std::string& text, uint64_t& size,
+void ProgressLog::Write(std::ofstream& out, const std::string& text, uint64_t& size, uint64_t& hash,
                         const std::filesystem::path& path) {
   out << text;
   out.flush();
   if (!out) throw Error("cannot write '" + path.string() + "'");
   size += text.size();
+  hash = Fnv1a64(text, hash);
 }
 
 void ProgressLog::Append(const nlohmann::ordered_json& row) {
-  Write(jsonl_, row.dump() + "\n", jsonl_size_, jsonl_path_);
+  Write(jsonl_, row.dump() + "\n", state_.jsonl_size, state_.jsonl_hash, jsonl_path_);
   std::string line;
-  if (columns_.empty()) {
+  std::vector<std::string>& columns = state_.columns;
+  if (columns.empty()) {
     for (const auto& [key, value] : row.items()) {
-      columns_.push_back(key);
+      columns.push_back(key);
       line += (line.empty() ? "" : ",") + key;
     }
     line += "\n";
   }
   std::string values;
-  for (size_t i = 0; i < columns_.size(); ++i) {
+  for (size_t i = 0; i < columns.size(); ++i) {
     if (i > 0) values += ",";
-    if (row.contains(columns_[i])) values += CsvField(row[columns_[i]]);
+    if (row.contains(columns[i])) values += CsvField(row[columns[i]]);
   }
-  Write(csv_, line + values + "\n", csv_size_, csv_path_);
+  Write(csv_, line + values + "\n", state_.csv_size, state_.csv_hash, csv_path_);
 }
 
 }  // namespace srl::host

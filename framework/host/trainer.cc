@@ -147,12 +147,12 @@ void Trainer::Start() {
   const RunPaths& staging = staged.staging();
   lock_ = std::make_unique<RunLock>(staging);  // the lock file moves with the directory
   WriteFileAtomically(staging.config(), ConfigDocument().dump(2) + "\n");
-  log_ = std::make_unique<ProgressLog>(staging.root, 0, 0, std::vector<std::string>{});
+  log_ = std::make_unique<ProgressLog>(staging.root, ProgressState{});
   session_start_ = std::chrono::steady_clock::now();
   WriteFileAtomically(staging.checkpoint(), SealCheckpoint(SaveCheckpoint()));
   log_.reset();
   staged.Publish();
-  log_ = std::make_unique<ProgressLog>(paths_.root, 0, 0, std::vector<std::string>{});
+  log_ = std::make_unique<ProgressLog>(paths_.root, ProgressState{});
 }
 
 void Trainer::Resume() {
@@ -418,6 +418,37 @@ void Trainer::WriteSummary() const {
   WriteFileAtomically(paths_.summary(), s.dump(2) + "\n");
 }
 
+nlohmann::json Trainer::BindingDocument() const {
+  return {{"algo", setup_.algo.component->name}, {"env", setup_.env.component->name}, {"host", setup_.host},
+          {"algo_config", setup_.algo_config}, {"env_config", setup_.env_config}};
+}
+
+void Trainer::CheckBinding(const std::string& recorded_text) const {
+  const nlohmann::json recorded = nlohmann::json::parse(recorded_text, nullptr, /*allow_exceptions=*/false);
+  const nlohmann::json now = BindingDocument();
+  if (recorded == now) return;
+  std::string differences;
+  if (recorded.is_object()) {
+    for (const auto& [section, values] : now.items()) {
+      if (!recorded.contains(section)) continue;
+      if (!values.is_object()) {
+        if (recorded[section] != values) differences += " " + section + ": " + recorded[section].dump() + " -> " + values.dump() + ";";
+        continue;
+      }
+      for (const auto& [key, value] : values.items()) {
+        if (!recorded[section].contains(key) || recorded[section][key] != value) {
+          differences += " " + section + "." + key + ": " + recorded[section].value(key, nlohmann::json()).dump() +
+                         " -> " + value.dump() + ";";
+        }
+      }
+    }
+  }
+  throw Error("checkpoint '" + paths_.checkpoint().string() + "' was written for another configuration than '" +
+              paths_.config().string() + "' now gives (checkpoint -> config.json:" +
+              (differences.empty() ? std::string(" unreadable;") : differences) +
+              " a checkpoint of another run, or an edited config.json); the run cannot be continued exactly");
+}
+
 std::string Trainer::SaveCheckpoint() const {
   ByteWriter w;
   w.Put<int64_t>(iteration_);
@@ -446,10 +477,11 @@ std::string Trainer::SaveCheckpoint() const {
   for (const EpisodeRecord& e : window_) w.Put(e);
   w.PutString(last_row_.dump());
   w.PutString(algo_.SaveState());
-  w.Put<uint64_t>(log_->jsonl_size());
-  w.Put<uint64_t>(log_->csv_size());
-  w.Put<uint64_t>(log_->columns().size());
-  for (const std::string& c : log_->columns()) w.PutString(c);
+  const ProgressState& progress = log_->state();
+  for (uint64_t v : {progress.jsonl_size, progress.csv_size, progress.jsonl_hash, progress.csv_hash}) w.Put(v);
+  w.Put<uint64_t>(progress.columns.size());
+  for (const std::string& c : progress.columns) w.PutString(c);
+  w.PutString(BindingDocument().dump());
   return w.bytes();
 }
 
@@ -481,12 +513,15 @@ void Trainer::LoadCheckpoint(const std::string& payload) {
   for (EpisodeRecord& e : window_) e = r.Get<EpisodeRecord>();
   last_row_ = nlohmann::ordered_json::parse(r.GetString());
   algo_.LoadState(r.GetString());
-  const uint64_t jsonl_size = r.Get<uint64_t>();
-  const uint64_t csv_size = r.Get<uint64_t>();
-  std::vector<std::string> columns(r.Get<uint64_t>());
-  for (std::string& c : columns) c = r.GetString();
+  ProgressState progress;
+  for (uint64_t* v : {&progress.jsonl_size, &progress.csv_size, &progress.jsonl_hash, &progress.csv_hash}) {
+    *v = r.Get<uint64_t>();
+  }
+  progress.columns.resize(r.Get<uint64_t>());
+  for (std::string& c : progress.columns) c = r.GetString();
+  CheckBinding(r.GetString());
   if (!r.at_end()) throw Error("checkpoint '" + paths_.checkpoint().string() + "' has trailing data");
-  log_ = std::make_unique<ProgressLog>(paths_.root, jsonl_size, csv_size, std::move(columns));
+  log_ = std::make_unique<ProgressLog>(paths_.root, std::move(progress));
 }
 
 }  // namespace srl::host

@@ -67,6 +67,10 @@ class Trainer {
                   std::vector<double>& advantages, std::vector<double>& targets);
   std::string SaveCheckpoint() const;
   void LoadCheckpoint(const std::string& payload);
+  // What binds a checkpoint to its run: the components and resolved configurations.
+  nlohmann::json BindingDocument() const;
+  // Throws Error naming what differs when a checkpoint's binding is not this run's.
+  void CheckBinding(const std::string& recorded_text) const;
   void WriteSummary() const;
   double Elapsed() const;
 

@@ -213,6 +213,47 @@ TEST(Cli, ResumeRefusesACorruptCheckpoint) {
   EXPECT_NE(r.err.find("is corrupt"), std::string::npos) << r.err;
 }
 
+// A checkpoint is bound to its run: one copied from another seed, a config.json edited
+// mid-run, or progress rows changed before the checkpoint (same size) are refused, naming
+// what differs, and the run is left as it was.
+TEST(Cli, ResumeRefusesACheckpointOfAnotherRunOrChangedFiles) {
+  TempDir dir;
+  const auto stopped = [&](const std::string& name, int seed) {
+    const fs::path run = dir / name;
+    const CliResult r = RunCli("--algo ppo --env cartsafe --seed " + std::to_string(seed) + kSmall +
+                               "--stop-after 1 --out '" + run.string() + "'");
+    EXPECT_EQ(r.code, 0) << r.err;
+    return run;
+  };
+  const auto refused = [&](const fs::path& run, const std::vector<std::string>& parts) {
+    const CliResult r = RunCli("train --resume '" + run.string() + "'");
+    EXPECT_EQ(r.code, 1) << r.err;
+    for (const std::string& part : parts) EXPECT_NE(r.err.find(part), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(run / "summary.json"));
+  };
+  const fs::path seed1 = stopped("seed1", 1), seed2 = stopped("seed2", 2);
+  fs::copy_file(seed2 / "checkpoint" / "state.bin", seed1 / "checkpoint" / "state.bin",
+                fs::copy_options::overwrite_existing);
+  refused(seed1, {"was written for another configuration", "host.seed: 2 -> 1"});
+
+  const fs::path edited = stopped("edited", 3);
+  std::string config = ReadText(edited / "config.json");
+  const std::string gamma = "\"gamma\": 0.99";
+  const size_t at = config.find(gamma);
+  ASSERT_NE(at, std::string::npos);
+  config.replace(at, gamma.size(), "\"gamma\": 0.95");
+  std::ofstream(edited / "config.json") << config;
+  refused(edited, {"host.gamma: 0.99 -> 0.95"});
+
+  const fs::path garbled = stopped("garbled", 4);
+  std::string rows = ReadText(garbled / "progress.jsonl");
+  const size_t digit = rows.find_first_of("123456789", rows.find("\"Metrics/EpRet\""));
+  ASSERT_NE(digit, std::string::npos);
+  rows[digit] = rows[digit] == '9' ? '8' : static_cast<char>(rows[digit] + 1);  // same size, other value
+  std::ofstream(garbled / "progress.jsonl") << rows;
+  refused(garbled, {"progress.jsonl' differs from what its checkpoint recorded"});
+}
+
 TEST(Cli, ResumeTakesNoNewConfiguration) {
   TempDir dir;
   const std::string run = dir / "run";
