@@ -1,9 +1,9 @@
 #include "json_file.h"
 
+#include <fstream>
 #include <set>
 #include <vector>
 
-#include "checkpoint.h"
 #include "error.h"
 
 namespace srl::host {
@@ -37,7 +37,17 @@ nlohmann::json ParseJsonStrictly(const std::string& text, const std::string& wha
 }
 
 nlohmann::json ReadJsonFileStrictly(const std::filesystem::path& path, const std::string& kind) {
-  return ParseJsonStrictly(ReadFile(path), kind + " '" + path.string() + "'");
+  const std::string what = kind + " '" + path.string() + "'";
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error("cannot read " + what);
+  // read at most one byte past the cap, so that /dev/zero or a huge file is refused early
+  std::string text(kMaxJsonFileBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<size_t>(in.gcount()));
+  if (text.size() > kMaxJsonFileBytes) {
+    throw Error(what + " is larger than " + std::to_string(kMaxJsonFileBytes >> 20) + " MiB; it is not a settings file");
+  }
+  return ParseJsonStrictly(text, what);
 }
 
 }  // namespace srl::host

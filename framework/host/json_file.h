@@ -16,7 +16,10 @@ nlohmann::json ParseJsonStrictly(const std::string& text, const std::string& wha
 // A JSON library error as a message for people: without its "[json.exception...]" tag.
 std::string JsonErrorText(const nlohmann::json::exception& e);
 
-// Reads and parses the file at `path`; `kind` ("grid spec", "--config") and the path name
+// The largest settings file read (a --config, a spec, a run's config.json).
+inline constexpr size_t kMaxJsonFileBytes = size_t{16} << 20;
+
+// Reads and parses the file at `path` (at most kMaxJsonFileBytes); `kind` ("grid spec", "--config") and the path name
 // it in errors. Throws Error.
 nlohmann::json ReadJsonFileStrictly(const std::filesystem::path& path, const std::string& kind);
 

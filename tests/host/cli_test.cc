@@ -152,6 +152,18 @@ TEST(Cli, ResumingAFinishedRunLeavesItAsItIs) {
   EXPECT_EQ(ReadText(run / "progress.jsonl"), progress);
 }
 
+// Settings that drive memory are refused with an estimate before anything is allocated or
+// written, and a settings file that is not one is not read to the end.
+TEST(Cli, SettingsBeyondTheMemoryBudgetAreRefused) {
+  std::string wide = "[4096";
+  for (int i = 0; i < 39; ++i) wide += ",4096";
+  wide += "]";
+  ExpectRefused("--algo ppo --env cartsafe --set hidden_sizes=" + wide, {"would need about", "GiB of memory", "the limit is 16 GiB"});
+  ExpectRefused("--algo ppo --env gridnav --set steps_per_iteration=10000000",
+                {"a batch of 10000000 steps of 625 observations"});
+  ExpectRefused("--algo ppo --env cartsafe --config /dev/zero", {"--config '/dev/zero' is larger than 16 MiB"});
+}
+
 TEST(Cli, OutputDirectoryThatExistsIsRefused) {
   TempDir dir;
   fs::create_directories(dir / "run");
