@@ -1,5 +1,7 @@
 #include "json_file.h"
 
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <set>
 #include <vector>
@@ -39,7 +41,7 @@ nlohmann::json ParseJsonStrictly(const std::string& text, const std::string& wha
 nlohmann::json ReadJsonFileStrictly(const std::filesystem::path& path, const std::string& kind) {
   const std::string what = kind + " '" + path.string() + "'";
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error("cannot read " + what);
+  if (!in) throw Error("cannot read " + what + ": " + std::strerror(errno));
   // read at most one byte past the cap, so that /dev/zero or a huge file is refused early
   std::string text(kMaxJsonFileBytes + 1, '\0');
   in.read(text.data(), static_cast<std::streamsize>(text.size()));

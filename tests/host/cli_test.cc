@@ -44,7 +44,7 @@ TEST(Cli, MalformedConfigJson) {
 }
 
 TEST(Cli, MissingConfigFile) {
-  ExpectRefused("--algo ppo --env cartsafe --config /nonexistent/c.json", {"cannot read '/nonexistent/c.json'"});
+  ExpectRefused("--algo ppo --env cartsafe --config /nonexistent/c.json", {"cannot read --config '/nonexistent/c.json': No such file or directory"});
 }
 
 TEST(Cli, UnknownConfigKeys) {

@@ -355,7 +355,7 @@ TEST(GridCli, BadSpecsAreRefused) {
 
   r = RunGrid(dir / "missing.json");
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.err.find("cannot read '" + (dir / "missing.json") + "'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("cannot read grid spec '" + (dir / "missing.json") + "': No such file or directory"), std::string::npos) << r.err;
 
   r = RunGrid(WriteSpec(dir, Spec(dir, {{"seeds", {0, -1}}})));
   EXPECT_EQ(r.code, 1);
