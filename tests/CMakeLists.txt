@@ -9,6 +9,7 @@ function(srl_add_test name)
   target_compile_definitions(${name} PRIVATE
     SRL_TEST_PLUGIN_DIR="${SRL_PLUGIN_OUTPUT_DIR}"
     SRL_TEST_BAD_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/bad_plugins"
+    SRL_TEST_ODD_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/odd_plugins"
     SRL_CLI_PATH="$<TARGET_FILE:safe-rl-bench>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()

@@ -208,7 +208,8 @@ int List(const host::PluginRegistry& registry) {
                 p.info->version, p.info->abi_major, p.info->abi_minor, p.path.string().c_str());
     for (uint32_t i = 0; i < p.info->num_components; ++i) {
       const srl_component& c = p.info->components[i];
-      std::printf("    %-16s %s\n", c.name, c.description ? c.description : "");
+      std::printf("    %-16s %s%s\n", c.name, c.description ? c.description : "",
+                  p.shadowed[i] ? "  [shadowed: provided by an earlier plugin]" : "");
     }
   }
   for (const std::string& problem : registry.problems()) std::fprintf(stderr, "warning: %s\n", problem.c_str());
@@ -347,6 +348,8 @@ int RunCli(int argc, char** argv) {
   }
 
   try {
+    // leaderboard reads run files only: it loads no plugin, so no plugin can break it
+    if (*leaderboard) return Leaderboard(board_roots, board_out, board_format, board_options);
     host::PluginRegistry registry;
     std::vector<std::filesystem::path> dirs(plugin_dirs.begin(), plugin_dirs.end());
     registry.LoadDirectories(host::PluginRegistry::SearchPath(dirs));
@@ -355,7 +358,6 @@ int RunCli(int argc, char** argv) {
     if (*train) return Train(t, plugin_dirs, registry);
     if (*grid) return RunGrid(grid_spec, grid_jobs, grid_dry_run, plugin_dirs, registry);
     if (*tune) return RunTune(tune_spec, tune_jobs, plugin_dirs, registry);
-    if (*leaderboard) return Leaderboard(board_roots, board_out, board_format, board_options);
   } catch (const Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

@@ -1,6 +1,8 @@
 #include "plugin_registry.h"
 
 #include <algorithm>
+#include <dlfcn.h>
+
 #include <boost/dll/shared_library.hpp>
 #include <cstddef>
 #include <cstdlib>
@@ -35,6 +37,18 @@ bool IsLibrary(const std::filesystem::path& p) {
 constexpr size_t kInfoSizeV1_0 = offsetof(srl_plugin_info, api) + sizeof(void*);
 constexpr size_t kEnvApiSizeV1_0 = offsetof(srl_env_api, step) + sizeof(void*);
 constexpr size_t kAlgoApiSizeV1_0 = offsetof(srl_algo_api, load_state) + sizeof(void*);
+
+// The dynamic loader's own words for why `path` cannot be loaded (Boost's error code
+// alone says "Bad file descriptor" for a file that is not a library).
+std::string LoaderReason(const std::filesystem::path& path, const std::string& fallback) {
+  void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (handle != nullptr) {
+    ::dlclose(handle);
+    return fallback;
+  }
+  const char* reason = ::dlerror();
+  return reason != nullptr ? reason : fallback;
+}
 
 const char* KindName(srl_plugin_kind kind) {
   return kind == SRL_KIND_ENVIRONMENT ? "environment" : "algorithm";
@@ -91,8 +105,10 @@ const LoadedPlugin& PluginRegistry::Load(const std::filesystem::path& path) {
   const std::string file = path.string();
   auto library = std::make_unique<boost::dll::shared_library>();
   boost::dll::fs::error_code ec;
-  library->load(path, boost::dll::load_mode::default_mode, ec);
-  if (ec) throw Error("cannot load plugin '" + file + "': " + ec.message());
+  // every symbol bound now: a plugin with an unresolved one is refused here, with the
+  // loader's reason, instead of ending the process at its first call
+  library->load(path, boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local, ec);
+  if (ec) throw Error("cannot load plugin '" + file + "': " + LoaderReason(path, ec.message()));
   if (!library->has(SRL_ENTRY_SYMBOL)) {
     throw Error("'" + file + "' is not a safe-rl-bench plugin: it exports no " SRL_ENTRY_SYMBOL "()");
   }
@@ -105,17 +121,22 @@ const LoadedPlugin& PluginRegistry::Load(const std::filesystem::path& path) {
       throw Error("plugin '" + file + "' is named '" + info->name + "', like the already loaded '" +
                   p.path.string() + "'");
     }
-    for (uint32_t i = 0; i < info->num_components; ++i) {
+  }
+  std::vector<bool> shadowed(info->num_components, false);
+  for (uint32_t i = 0; i < info->num_components; ++i) {
+    for (const LoadedPlugin& p : plugins_) {
+      if (p.info->kind != info->kind) continue;
       for (uint32_t j = 0; j < p.info->num_components; ++j) {
-        if (std::string(info->components[i].name) == p.info->components[j].name) {
-          throw Error("plugin '" + file + "' provides '" + info->components[i].name + "', already provided by '" +
-                      p.path.string() + "'");
+        if (!shadowed[i] && std::string(info->components[i].name) == p.info->components[j].name) {
+          shadowed[i] = true;
+          problems_.push_back("'" + file + "': its component '" + info->components[i].name +
+                              "' is shadowed by the one in '" + p.path.string() + "', found first");
         }
       }
     }
   }
   KeptLibraries().push_back(std::move(library));
-  plugins_.push_back(LoadedPlugin{path, info});
+  plugins_.push_back(LoadedPlugin{path, info, std::move(shadowed)});
   return plugins_.back();
 }
 
@@ -129,7 +150,8 @@ void PluginRegistry::LoadDirectories(const std::vector<std::filesystem::path>& d
     seen.push_back(canonical);
     std::vector<std::filesystem::path> files;
     for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
-      if (entry.is_regular_file() && IsLibrary(entry.path())) files.push_back(entry.path());
+      std::error_code entry_ec;  // a symlink loop or dangling link is no library
+      if (entry.is_regular_file(entry_ec) && IsLibrary(entry.path())) files.push_back(entry.path());
     }
     std::sort(files.begin(), files.end());
     for (const auto& f : files) {
@@ -147,6 +169,7 @@ ComponentRef PluginRegistry::Find(srl_plugin_kind kind, const std::string& name)
   for (const LoadedPlugin& p : plugins_) {
     if (p.info->kind != kind) continue;
     for (uint32_t i = 0; i < p.info->num_components; ++i) {
+      if (p.shadowed[i]) continue;
       if (name == p.info->components[i].name) return ComponentRef{&p, &p.info->components[i]};
       names.push_back(p.info->components[i].name);
     }

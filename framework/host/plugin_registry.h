@@ -17,6 +17,8 @@ namespace srl::host {
 struct LoadedPlugin {
   std::filesystem::path path;
   const srl_plugin_info* info = nullptr;
+  // per component: an earlier library provides one of the same kind and name, which wins
+  std::vector<bool> shadowed;
 };
 
 // A component (environment or algorithm) and the plugin that provides it.
@@ -29,7 +31,9 @@ struct ComponentRef {
 
 class PluginRegistry {
  public:
-  // Loads and checks one library; throws Error naming the file and the problem.
+  // Loads (binding every symbol at once) and checks one library; throws Error naming the
+  // file and the problem. A component named like one already loaded is kept but shadowed
+  // (recorded in problems()); the library's other components stay usable.
   const LoadedPlugin& Load(const std::filesystem::path& path);
 
   // Loads every plugin library (*.so, *.dylib, *.dll) in `dirs`, in order; libraries that

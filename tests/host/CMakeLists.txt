@@ -2,7 +2,8 @@ srl_add_test(host_test
   SOURCES config_schema_test.cc plugin_registry_test.cc suggest_test.cc checkpoint_test.cc
           policy_server_test.cc run_directory_test.cc
   LIBRARIES srl_host)
-add_dependencies(host_test srl_classic srl_ppo test_wrong_major test_newer_minor test_older_minor test_no_entry test_bad_env)
+add_dependencies(host_test srl_classic srl_ppo test_wrong_major test_newer_minor test_older_minor test_no_entry test_bad_env
+  test_unresolved test_shadowing)
 
 srl_add_test(cli_test SOURCES cli_test.cc cli_runner.cc LIBRARIES srl::sdk)
 add_dependencies(cli_test safe-rl-bench srl_classic srl_ppo test_bad_env test_bad_spec test_wrong_major test_older_minor)

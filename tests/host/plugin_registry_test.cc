@@ -1,6 +1,9 @@
 #include "framework/host/plugin_registry.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <fstream>
 
 #include "framework/host/error.h"
 
@@ -98,6 +101,37 @@ TEST(PluginRegistry, DirectoryScanRecordsRefusalsAndKeepsGoodPlugins) {
   EXPECT_EQ(registry.problems().size(), 3u);  // wrong major, newer minor, no entry
   EXPECT_NO_THROW(registry.Find(SRL_KIND_ENVIRONMENT, "bad_env"));
   EXPECT_NO_THROW(registry.Find(SRL_KIND_ALGORITHM, "ppo"));
+}
+
+
+// Discovery survives odd files: a symlink loop and a text file named .so in a plugin folder,
+// a library with an unresolved symbol (refused at load, with the loader's reason), and a
+// component named like a loaded one (only that component is shadowed).
+TEST(PluginRegistry, OddFilesInAPluginFolderAreRefusedOneByOne) {
+  const fs::path odd = SRL_TEST_ODD_PLUGIN_DIR;
+  const std::string unresolved = LoadError(odd / "test_unresolved.so");
+  EXPECT_NE(unresolved.find("undefined symbol: srl_test_symbol_nobody_defines"), std::string::npos) << unresolved;
+
+  const fs::path folder = fs::temp_directory_path() / ("srl-odd-plugins-" + std::to_string(::getpid()));
+  fs::remove_all(folder);
+  fs::create_directories(folder);
+  fs::create_symlink(folder / "loop.so", folder / "loop.so");
+  std::ofstream(folder / "notes.so") << std::string(200, '#') << " not a library\n";
+  const std::string text = LoadError(folder / "notes.so");
+  EXPECT_NE(text.find("invalid ELF header"), std::string::npos) << text;
+
+  PluginRegistry registry;
+  EXPECT_NO_THROW(registry.LoadDirectories({kPlugins, folder, odd}));
+  EXPECT_NO_THROW(registry.Find(SRL_KIND_ALGORITHM, "ppo"));
+  EXPECT_STREQ(registry.Find(SRL_KIND_ALGORITHM, "ppo").plugin->info->name, "ppo");  // the first found
+  EXPECT_STREQ(registry.Find(SRL_KIND_ALGORITHM, "shadowing_algo").plugin->info->name, "shadowing");
+  std::string problems;
+  for (const std::string& p : registry.problems()) problems += p + "\n";
+  EXPECT_NE(problems.find("notes.so"), std::string::npos) << problems;
+  EXPECT_NE(problems.find("test_unresolved.so"), std::string::npos) << problems;
+  EXPECT_NE(problems.find("its component 'ppo' is shadowed"), std::string::npos) << problems;
+  EXPECT_EQ(problems.find("loop.so"), std::string::npos) << "a symlink loop is no library: " << problems;
+  fs::remove_all(folder);
 }
 
 }  // namespace
