@@ -52,7 +52,8 @@ class ByteReader {
     const uint64_t n = Get<uint64_t>();
     if (n > bytes_.size() / sizeof(T) + 1) Take(bytes_.size() + 1);  // reports the truncation
     std::vector<T> values(n);
-    std::memcpy(values.data(), Take(n * sizeof(T)), n * sizeof(T));
+    const char* source = Take(n * sizeof(T));
+    if (n > 0) std::memcpy(values.data(), source, n * sizeof(T));  // data() may be null when empty
     return values;
   }
   std::string GetString() {

@@ -269,7 +269,8 @@ ordered_json BuildLeaderboard(const std::vector<std::filesystem::path>& dirs, co
     for (const auto& [k, v] : r.settings) values[family(r)][k].insert(v.dump());
   }
   for (const RunRecord& r : runs) {
-    for (const auto& [k, vs] : values[family(r)]) {
+    for (const auto& [key, vs] : values[family(r)]) {
+      const std::string& k = key;  // a lambda may not capture a structured binding before C++20's clang 16
       const bool everywhere = std::all_of(runs.begin(), runs.end(), [&](const RunRecord& o) {
         return family(o) != family(r) || o.settings.count(k);
       });

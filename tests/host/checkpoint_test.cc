@@ -24,6 +24,20 @@ TEST(Checkpoint, RoundTripsValuesExactly) {
   EXPECT_TRUE(r.at_end());
 }
 
+// Empty vectors and strings round-trip too (the fuzzer found an empty vector read through
+// a null pointer, undefined behaviour that UBSan reports).
+TEST(Checkpoint, RoundTripsEmptyVectorsAndStrings) {
+  ByteWriter w;
+  w.PutVector(std::vector<float>{});
+  w.PutString("");
+  w.PutVector(std::vector<double>{2.5});
+  ByteReader r(w.bytes());
+  EXPECT_TRUE(r.GetVector<float>().empty());
+  EXPECT_EQ(r.GetString(), "");
+  EXPECT_EQ(r.GetVector<double>(), std::vector<double>{2.5});
+  EXPECT_TRUE(r.at_end());
+}
+
 TEST(Checkpoint, DetectsTruncationAndCorruption) {
   ByteWriter w;
   w.PutVector(std::vector<double>(100, 2.0));

@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# The sanitizer pass: builds ${BUILD_DIR:-build-asan} with AddressSanitizer and
+# UndefinedBehaviorSanitizer (float-cast-overflow included, every report fatal) and runs
+# the fast tests under them; the learning regressions are left to the normal pass.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build_dir=${BUILD_DIR:-build-asan}
+# -O1 without debug info: the compile time of the pass matters more than its line numbers
+flags="-O1 -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all -fno-omit-frame-pointer"
+cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=None -DSRL_NATIVE=OFF -DSRL_BUILD_BENCHMARKS=OFF \
+  "-DCMAKE_CXX_FLAGS=$flags" "-DCMAKE_C_FLAGS=$flags" \
+  "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined" "-DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=address,undefined" \
+  "-DCMAKE_MODULE_LINKER_FLAGS=-fsanitize=address,undefined"
+cmake --build "$build_dir" --parallel "$(nproc)"
+# plugins are loaded into the sanitized binaries, so the runtime must not flag the
+# loader's own libraries; leaks of the never-unloaded plugin libraries are intended
+export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:strict_string_checks=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+ctest --test-dir "$build_dir" --output-on-failure --parallel "$(nproc)" --timeout 900 -E 'Learn|Learning'

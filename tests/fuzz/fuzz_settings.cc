@@ -1,0 +1,48 @@
+// libFuzzer target for the settings a user writes: the text parsed strictly as a --config
+// or spec file, resolved against the host's schema and typed, expanded as a grid spec and
+// parsed as a tune spec, and read as a plugin's configuration schema. Every input must end
+// in a value or an srl::host::Error naming the problem, never in a crash, undefined
+// behaviour or another exception.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "framework/host/config_schema.h"
+#include "framework/host/error.h"
+#include "framework/host/grid_spec.h"
+#include "framework/host/host_config.h"
+#include "framework/host/json_file.h"
+#include "framework/host/tune_spec.h"
+
+using srl::host::Error;
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  try {
+    srl::host::ParseSchema(text.c_str(), "plugin 'fuzz'");
+  } catch (const Error&) {
+  }
+  nlohmann::json doc;
+  try {
+    doc = srl::host::ParseJsonStrictly(text, "fuzz input");
+  } catch (const Error&) {
+    return 0;
+  }
+  try {
+    const nlohmann::json host = srl::host::ResolveConfig(srl::host::HostSchema(), doc, "host");
+    srl::host::HostConfig::FromJson(host, 25.0, 0.99);
+  } catch (const Error&) {
+  }
+  try {
+    for (const srl::host::GridRun& run : srl::host::ExpandGrid(doc, "/fuzz")) srl::host::GridRunUserConfig(run);
+  } catch (const Error&) {
+  }
+  try {
+    const srl::host::TuneSpec spec = srl::host::ParseTuneSpec(doc, "/fuzz");
+    std::vector<double> point;
+    for (const srl::host::TuneParameter& p : spec.parameters) point.push_back(p.init);
+    srl::host::TunePointRuns(spec, point);
+  } catch (const Error&) {
+  }
+  return 0;
+}
