@@ -2,7 +2,8 @@
 // fault injection: the Nth call of a syscall gets SIGKILL) and checks that whatever was
 // left can always be continued, by starting the run again where no run directory was left
 // or resuming it where one was, and that the finished run is bit-identical to an
-// uninterrupted one; and an I/O error from fsync. Skipped when strace is not installed.
+// uninterrupted one; the same for kills during a resume; and an I/O error from fsync.
+// Skipped when strace is not installed.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -88,6 +89,35 @@ TEST(Crash, AnFsyncErrorFailsTheRunResumably) {
   ASSERT_EQ(resumed.code, 0) << resumed.err;
   EXPECT_EQ(ProgressWithoutTime(run), ProgressWithoutTime(whole));
   EXPECT_EQ(SummaryWithoutTime(run), SummaryWithoutTime(whole));
+}
+
+
+// The same during a resume: a run stopped after one iteration is resumed under a kill at
+// the Nth call, and whatever that left is resumed again to the uninterrupted bits.
+TEST(Crash, AKillDuringAResumeLeavesARunThatFinishesBitIdentical) {
+  if (!HaveStrace()) GTEST_SKIP() << "strace is not installed";
+  TempDir dir;
+  const fs::path whole = dir / "whole";
+  ASSERT_EQ(RunCli(kRun + "--out '" + whole.string() + "'").code, 0);
+  int killed = 0;
+  for (const char* syscall : {"openat", "write", "ftruncate", "fsync", "rename"}) {
+    for (int when : {1, 2, 4}) {
+      const std::string label = std::string(syscall) + "-" + std::to_string(when);
+      SCOPED_TRACE(label);
+      const fs::path run = dir / label;
+      ASSERT_EQ(RunCli(kRun + "--stop-after 1 --out '" + run.string() + "'").code, 0);
+      const std::string inject =
+          "strace -o /dev/null -e trace=" + std::string(syscall) + " -e inject=" + syscall + ":signal=KILL:when=" +
+          std::to_string(when);
+      if (RunCli("train --resume '" + run.string() + "'", inject).code != 0) ++killed;
+      const CliResult again = RunCli("train --resume '" + run.string() + "'");
+      ASSERT_EQ(again.code, 0) << again.err;
+      EXPECT_EQ(ProgressWithoutTime(run), ProgressWithoutTime(whole));
+      EXPECT_EQ(SummaryWithoutTime(run), SummaryWithoutTime(whole));
+    }
+  }
+  std::printf("killed %d resumes; all resumed again bit-identical\n", killed);
+  EXPECT_GE(killed, 10);
 }
 
 }  // namespace
