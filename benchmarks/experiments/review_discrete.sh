@@ -36,8 +36,9 @@ run_one() {
   if [ -d "$out" ]; then
     "$bin" train --resume "$out" ${SRL_PLUGIN_DIR:+--plugin-dir "$SRL_PLUGIN_DIR"} >"$log" 2>&1
   else
+    # critic_schedule=fixed: the critics' passes of the host that made results/review
     "$bin" train --algo "$algo" --env "$env" --seed "$seed" --iterations 100 --set cost_limit="$limit" \
-      --out "$out" ${SRL_PLUGIN_DIR:+--plugin-dir "$SRL_PLUGIN_DIR"} >"$log" 2>&1
+      --set critic_schedule=fixed --out "$out" ${SRL_PLUGIN_DIR:+--plugin-dir "$SRL_PLUGIN_DIR"} >"$log" 2>&1
   fi
   echo "done $env-$limit $algo seed $seed"
 }
