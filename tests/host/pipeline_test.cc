@@ -82,6 +82,11 @@ TEST(Pipeline, ThreadCountDoesNotChangeResults) {
   ASSERT_EQ(RunCli(common + "--set threads=1 --out '" + (dir / "one") + "'").code, 0);
   ASSERT_EQ(RunCli(common + "--set threads=2 --out '" + (dir / "two") + "'").code, 0);
   EXPECT_EQ(ProgressWithoutTime(dir / "one"), ProgressWithoutTime(dir / "two"));
+  // the fixed critic schedule fits the critics on the second thread beside the update
+  const std::string fixed = common + "--set critic_schedule=fixed ";
+  ASSERT_EQ(RunCli(fixed + "--set threads=1 --out '" + (dir / "fixed-one") + "'").code, 0);
+  ASSERT_EQ(RunCli(fixed + "--set threads=2 --out '" + (dir / "fixed-two") + "'").code, 0);
+  EXPECT_EQ(ProgressWithoutTime(dir / "fixed-one"), ProgressWithoutTime(dir / "fixed-two"));
 }
 
 // The MuJoCo plugin through the whole pipeline: FOCOPS's Gaussian path on hopper_speed with
