@@ -9,7 +9,7 @@ packages=(
   cmake ninja-build g++ pkg-config git time
   libeigen3-dev libmujoco-dev libnlopt-dev libnlopt-cxx-dev libboost-dev python3-numpy strace
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
-  clang  # libFuzzer, for scripts/fuzz.sh
+  clang libclang-rt-14-dev  # libFuzzer (only recommended by clang), for scripts/fuzz.sh
 )
 
 case "${1:-}" in
