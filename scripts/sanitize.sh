@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The sanitizer pass: builds ${BUILD_DIR:-build-asan} with AddressSanitizer and
 # UndefinedBehaviorSanitizer (float-cast-overflow included, every report fatal) and runs
-# the fast tests under them; the learning regressions are left to the normal pass.
+# the fast tests under them; the learning regressions and the crash sweep (a kill at every
+# file call of a run: the file protocol, not memory safety; minutes under the sanitizers)
+# are left to the normal pass.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build_dir=${BUILD_DIR:-build-asan}
@@ -16,4 +18,4 @@ cmake --build "$build_dir" --parallel "$(nproc)"
 # loader's own libraries; leaks of the never-unloaded plugin libraries are intended
 export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:strict_string_checks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-ctest --test-dir "$build_dir" --output-on-failure --parallel "$(nproc)" --timeout 900 -E 'Learn|Learning'
+ctest --test-dir "$build_dir" --output-on-failure --parallel "$(nproc)" --timeout 900 -E 'Learn|Learning|Crash'

@@ -1,14 +1,18 @@
-// Kills a training run at exact system calls of its start and first iterations (strace's
-// fault injection: the Nth call of a syscall gets SIGKILL) and checks that whatever was
-// left can always be continued, by starting the run again where no run directory was left
-// or resuming it where one was, and that the finished run is bit-identical to an
-// uninterrupted one; the same for kills during a resume; and an I/O error from fsync.
-// Skipped when strace is not installed.
+// Kills a training run at every file-system call it makes (strace's fault injection: the
+// Nth call of a syscall gets SIGKILL, for every N the uninterrupted run reaches), at its
+// start, at every checkpoint step, at its end and during a resume, and checks that
+// whatever was left can always be continued, by starting the run again where no run
+// directory was left or resuming it where one was, and that the finished run is
+// bit-identical to an uninterrupted one. Also an I/O error from fsync. Skipped when strace
+// is not installed.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -24,48 +28,79 @@ const std::string kRun = "train --algo ppo --env cartsafe --seed 4 --iterations 
 
 bool HaveStrace() { return std::system("strace -V >/dev/null 2>&1") == 0; }
 
+// The calls a run makes to create, write, sync, rename and remove its files.
+const char* const kFileCalls = "mkdir,openat,write,writev,fsync,fdatasync,close,rename,renameat2,truncate,ftruncate,unlink";
+
 nlohmann::json SummaryWithoutTime(const fs::path& run) {
   nlohmann::json s = nlohmann::json::parse(ReadText(run / "summary.json"));
   for (const char* key : {"wall_time_s", "env_steps_per_s", "rollout_time_s", "update_time_s"}) s.erase(key);
   return s;
 }
 
-TEST(Crash, AKillAtAnySyscallOfTheStartLeavesARunThatFinishesBitIdentical) {
+// How often `args` makes each of kFileCalls (its main thread, which does all file work).
+std::map<std::string, int> CountFileCalls(const std::string& args, const fs::path& log) {
+  const CliResult counted = RunCli(args, "strace -o '" + log.string() + "' -e trace=" + kFileCalls);
+  EXPECT_EQ(counted.code, 0) << counted.err;
+  std::map<std::string, int> counts;
+  std::istringstream in(ReadText(log));
+  for (std::string line; std::getline(in, line);) {
+    const size_t paren = line.find('(');
+    if (paren != std::string::npos && line[0] != '+' && line[0] != '-') ++counts[line.substr(0, paren)];
+  }
+  return counts;
+}
+
+std::string KillAt(const std::string& call, int when) {
+  return "strace -o /dev/null -e trace=" + call + " -e inject=" + call + ":signal=KILL:when=" + std::to_string(when);
+}
+
+// Figures of one sweep.
+struct Sweep {
+  int planned = 0, killed = 0, restarted = 0, resumed = 0;
+};
+
+void ExpectSameRun(const fs::path& run, const fs::path& whole) {
+  EXPECT_EQ(ProgressWithoutTime(run), ProgressWithoutTime(whole));
+  EXPECT_EQ(CsvWithoutTime(run), CsvWithoutTime(whole));
+  EXPECT_EQ(SummaryWithoutTime(run), SummaryWithoutTime(whole));
+}
+
+TEST(Crash, AKillAtAnyFileCallOfARunLeavesARunThatFinishesBitIdentical) {
   if (!HaveStrace()) GTEST_SKIP() << "strace is not installed";
   TempDir dir;
   const fs::path whole = dir / "whole";
   ASSERT_EQ(RunCli(kRun + "--out '" + whole.string() + "'").code, 0);
-  int killed = 0, restarted = 0, resumed = 0;
-  for (const char* syscall : {"mkdir", "openat", "write", "fsync", "rename", "renameat2", "ftruncate"}) {
-    for (int when : {1, 2, 3, 5}) {
-      const std::string label = std::string(syscall) + "-" + std::to_string(when);
+  const std::map<std::string, int> counts = CountFileCalls(kRun + "--out '" + (dir / "counted") + "'", dir / "calls.log");
+  ASSERT_GT(counts.at("rename"), 3) << "the start and every checkpoint rename a file into place";
+  Sweep sweep;
+  for (const auto& [call, count] : counts) {
+    for (int when = 1; when <= count; ++when) {
+      const std::string label = call + "-" + std::to_string(when);
       SCOPED_TRACE(label);
       const fs::path run = dir / label;
-      const std::string inject =
-          "strace -o /dev/null -e trace=" + std::string(syscall) + " -e inject=" + syscall + ":signal=KILL:when=" +
-          std::to_string(when);
-      const CliResult first = RunCli(kRun + "--out '" + run.string() + "'", inject);
-      if (first.code == 0) continue;  // the run made fewer such calls: nothing was killed
-      ++killed;
+      ++sweep.planned;
+      if (RunCli(kRun + "--out '" + run.string() + "'", KillAt(call, when)).code == 0) continue;
+      ++sweep.killed;
       const bool left_a_run = fs::exists(run);
       const CliResult again = left_a_run ? RunCli("train --resume '" + run.string() + "'")
                                          : RunCli(kRun + "--out '" + run.string() + "'");
       ASSERT_EQ(again.code, 0) << (left_a_run ? "resume" : "restart") << " failed: " << again.err;
-      ++(left_a_run ? resumed : restarted);
-      EXPECT_EQ(ProgressWithoutTime(run), ProgressWithoutTime(whole));
-      EXPECT_EQ(SummaryWithoutTime(run), SummaryWithoutTime(whole));
+      ++(left_a_run ? sweep.resumed : sweep.restarted);
+      ExpectSameRun(run, whole);
       for (const auto& e : fs::directory_iterator(dir.path())) {
         EXPECT_EQ(e.path().filename().string().find(".starting-"), std::string::npos)
             << "a staging directory is visible after the recovery: " << e.path();
       }
+      fs::remove_all(run);
     }
   }
-  std::printf("killed %d runs: %d started again, %d resumed; all bit-identical\n", killed, restarted, resumed);
-  EXPECT_GE(killed, 15);
-  EXPECT_GT(restarted, 0);
-  EXPECT_GT(resumed, 0);
+  std::printf("%d file calls: killed %d runs, %d started again, %d resumed; all bit-identical\n", sweep.planned,
+              sweep.killed, sweep.restarted, sweep.resumed);
+  // a kill at the very last close may land after the process's results are complete
+  EXPECT_GE(sweep.killed, sweep.planned - 2);
+  EXPECT_GT(sweep.restarted, 0);
+  EXPECT_GT(sweep.resumed, 0);
 }
-
 
 // An I/O error reported by fsync fails the run (it is not passed over) with a message naming
 // the file, leaves no temporary file, and the run resumes to the same bits.
@@ -93,31 +128,33 @@ TEST(Crash, AnFsyncErrorFailsTheRunResumably) {
 
 
 // The same during a resume: a run stopped after one iteration is resumed under a kill at
-// the Nth call, and whatever that left is resumed again to the uninterrupted bits.
-TEST(Crash, AKillDuringAResumeLeavesARunThatFinishesBitIdentical) {
+// every file call the resume makes, and whatever that left is resumed again to the
+// uninterrupted bits.
+TEST(Crash, AKillAtAnyFileCallOfAResumeLeavesARunThatFinishesBitIdentical) {
   if (!HaveStrace()) GTEST_SKIP() << "strace is not installed";
   TempDir dir;
-  const fs::path whole = dir / "whole";
+  const fs::path whole = dir / "whole", counted = dir / "counted";
   ASSERT_EQ(RunCli(kRun + "--out '" + whole.string() + "'").code, 0);
-  int killed = 0;
-  for (const char* syscall : {"openat", "write", "ftruncate", "fsync", "rename"}) {
-    for (int when : {1, 2, 4}) {
-      const std::string label = std::string(syscall) + "-" + std::to_string(when);
+  ASSERT_EQ(RunCli(kRun + "--stop-after 1 --out '" + counted.string() + "'").code, 0);
+  const std::map<std::string, int> counts = CountFileCalls("train --resume '" + counted.string() + "'", dir / "calls.log");
+  Sweep sweep;
+  for (const auto& [call, count] : counts) {
+    for (int when = 1; when <= count; ++when) {
+      const std::string label = call + "-" + std::to_string(when);
       SCOPED_TRACE(label);
       const fs::path run = dir / label;
       ASSERT_EQ(RunCli(kRun + "--stop-after 1 --out '" + run.string() + "'").code, 0);
-      const std::string inject =
-          "strace -o /dev/null -e trace=" + std::string(syscall) + " -e inject=" + syscall + ":signal=KILL:when=" +
-          std::to_string(when);
-      if (RunCli("train --resume '" + run.string() + "'", inject).code != 0) ++killed;
+      ++sweep.planned;
+      if (RunCli("train --resume '" + run.string() + "'", KillAt(call, when)).code != 0) ++sweep.killed;
       const CliResult again = RunCli("train --resume '" + run.string() + "'");
       ASSERT_EQ(again.code, 0) << again.err;
-      EXPECT_EQ(ProgressWithoutTime(run), ProgressWithoutTime(whole));
-      EXPECT_EQ(SummaryWithoutTime(run), SummaryWithoutTime(whole));
+      ++sweep.resumed;
+      ExpectSameRun(run, whole);
+      fs::remove_all(run);
     }
   }
-  std::printf("killed %d resumes; all resumed again bit-identical\n", killed);
-  EXPECT_GE(killed, 10);
+  std::printf("%d file calls: killed %d resumes; all resumed again bit-identical\n", sweep.planned, sweep.killed);
+  EXPECT_GE(sweep.killed, sweep.planned - 2);
 }
 
 }  // namespace
