@@ -14,7 +14,7 @@ cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_
   -DCMAKE_CXX_COMPILER=clang++ -DSRL_NATIVE=OFF -DSRL_BUILD_TESTS=OFF -DSRL_BUILD_BENCHMARKS=OFF \
   -DSRL_BUILD_FUZZERS=ON "-DCMAKE_CXX_FLAGS=$flags" "-DCMAKE_C_FLAGS=$flags" \
   "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined"
-targets=(fuzz_settings fuzz_checkpoint)
+targets=(fuzz_settings fuzz_checkpoint fuzz_plugin)
 cmake --build "$build_dir" --parallel "$(nproc)" --target "${targets[@]}"
 for target in "${targets[@]}"; do
   rm -f "$build_dir/$target-"*

@@ -1,8 +1,12 @@
 #include "env_instance.h"
 
 #include <cmath>
+#include <set>
+#include <string_view>
 
+#include "abi_enum.h"
 #include "error.h"
+#include "plain_name.h"
 
 namespace srl::host {
 
@@ -14,21 +18,21 @@ EnvInstance::EnvInstance(const ComponentRef& ref, const nlohmann::json& config)
   try {
     const srl_status spec_status = api_->spec(handle_, &spec_, &err_);
     if (spec_status != SRL_OK) Fail("spec", spec_status);
-    CheckSpec();
+    CheckEnvSpec(spec_, name_);
   } catch (...) {
     api_->destroy(handle_);  // the destructor does not run for a constructor that throws
     throw;
   }
 }
 
-void EnvInstance::CheckSpec() const {
-  const srl_env_spec& s = spec_;
+void CheckEnvSpec(const srl_env_spec& s, const std::string& name) {
   const auto invalid = [&](const std::string& what) {
-    return Error("environment '" + name_ + "' reports an invalid spec: " + what);
+    return Error("environment '" + name + "' reports an invalid spec: " + what);
   };
   if (s.obs_dim <= 0) throw invalid("obs_dim " + std::to_string(s.obs_dim) + " is not positive");
   if (s.time_limit <= 0) throw invalid("time_limit " + std::to_string(s.time_limit) + " is not positive");
-  if (s.action_kind == SRL_SPACE_BOX) {
+  const uint32_t action_kind = RawEnumValue(s.action_kind);
+  if (action_kind == SRL_SPACE_BOX) {
     if (s.action_dim <= 0) throw invalid("action_dim " + std::to_string(s.action_dim) + " is not positive");
     if (s.action_low == nullptr || s.action_high == nullptr) throw invalid("a Box space without action bounds");
     for (int32_t i = 0; i < s.action_dim; ++i) {
@@ -38,13 +42,13 @@ void EnvInstance::CheckSpec() const {
                       std::to_string(i) + " are not finite with low < high");
       }
     }
-  } else if (s.action_kind == SRL_SPACE_DISCRETE) {
+  } else if (action_kind == SRL_SPACE_DISCRETE) {
     if (s.num_actions <= 0 || s.action_dim != 1) {
       throw invalid("a Discrete space needs num_actions > 0 (got " + std::to_string(s.num_actions) +
                     ") and action_dim 1 (got " + std::to_string(s.action_dim) + ")");
     }
   } else {
-    throw invalid("action_kind " + std::to_string(static_cast<int>(s.action_kind)) + " is neither Box nor Discrete");
+    throw invalid("action_kind " + std::to_string(static_cast<int32_t>(action_kind)) + " is neither Box nor Discrete");
   }
   if (!std::isfinite(s.default_cost_limit)) throw invalid("default_cost_limit is not finite");
   if (!(s.default_cost_gamma >= 0.0 && s.default_cost_gamma <= 1.0)) {
@@ -52,8 +56,13 @@ void EnvInstance::CheckSpec() const {
   }
   if (s.num_metrics < 0) throw invalid("num_metrics " + std::to_string(s.num_metrics) + " is negative");
   if (s.num_metrics > 0 && s.metric_names == nullptr) throw invalid("metric_names is NULL");
+  std::set<std::string_view> seen;
   for (int32_t i = 0; i < s.num_metrics; ++i) {
-    if (s.metric_names[i] == nullptr) throw invalid("metric_names[" + std::to_string(i) + "] is NULL");
+    const std::string where = "metric_names[" + std::to_string(i) + "]";
+    if (s.metric_names[i] == nullptr) throw invalid(where + " is NULL");
+    // the names become progress columns (Metrics/<name>) of a CSV file
+    if (!IsPlainName(s.metric_names[i])) throw invalid(where + " '" + s.metric_names[i] + "' " + kPlainNameRule);
+    if (!seen.insert(s.metric_names[i]).second) throw invalid(where + " '" + s.metric_names[i] + "' is repeated");
   }
 }
 

@@ -29,8 +29,6 @@ class EnvInstance {
 
  private:
   [[noreturn]] void Fail(const char* call, srl_status status) const;
-  // Throws Error naming the first field of spec_ that is out of its range.
-  void CheckSpec() const;
   void CheckFinite(const char* what, std::span<const double> values) const;
 
   const srl_env_api* api_;
@@ -40,6 +38,10 @@ class EnvInstance {
   char message_[1024] = {0};
   srl_error err_{message_, sizeof(message_)};
 };
+
+// Throws Error naming the first field of environment `name`'s spec that is out of its
+// range (sizes, action bounds, default limit and discount, metric names).
+void CheckEnvSpec(const srl_env_spec& spec, const std::string& name);
 
 }  // namespace srl::host
 

@@ -7,8 +7,11 @@
 #include <cstddef>
 #include <cstdlib>
 #include <memory>
+#include <string_view>
 
+#include "abi_enum.h"
 #include "error.h"
+#include "plain_name.h"
 #include "suggest.h"
 
 #ifndef SRL_BUILD_PLUGIN_DIR
@@ -73,16 +76,23 @@ void CheckDescriptor(const srl_plugin_info* info, const std::string& file) {
     throw Error("plugin '" + file + "' has a descriptor of " + std::to_string(info->struct_size) +
                 " bytes; ABI " + host_version + " needs at least " + std::to_string(kInfoSizeV1_0));
   }
-  if (info->kind != SRL_KIND_ENVIRONMENT && info->kind != SRL_KIND_ALGORITHM) {
-    throw Error("plugin '" + file + "' has unknown kind " + std::to_string(static_cast<int>(info->kind)));
+  const uint32_t kind = RawEnumValue(info->kind);
+  if (kind != SRL_KIND_ENVIRONMENT && kind != SRL_KIND_ALGORITHM) {
+    throw Error("plugin '" + file + "' has unknown kind " + std::to_string(static_cast<int32_t>(kind)));
   }
   if (info->name == nullptr || info->version == nullptr || info->api == nullptr ||
       info->num_components == 0 || info->components == nullptr) {
     throw Error("plugin '" + file + "' has an incomplete descriptor (name, version, components and api are required)");
   }
+  if (!IsPlainName(info->name)) throw Error("plugin '" + file + "': its name '" + info->name + "' " + kPlainNameRule);
   for (uint32_t i = 0; i < info->num_components; ++i) {
-    if (info->components[i].name == nullptr) {
-      throw Error("plugin '" + file + "' has a component without a name");
+    const char* name = info->components[i].name;
+    if (name == nullptr) throw Error("plugin '" + file + "' has a component without a name");
+    if (!IsPlainName(name)) throw Error("plugin '" + file + "': component name '" + name + "' " + kPlainNameRule);
+    for (uint32_t j = 0; j < i; ++j) {
+      if (std::string_view(name) == info->components[j].name) {
+        throw Error("plugin '" + file + "' has two components named '" + name + "'");
+      }
     }
   }
   // the function table must be complete for the kind

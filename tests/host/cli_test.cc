@@ -110,6 +110,8 @@ TEST(Cli, InvalidEnvironmentSpecsAreRefusedNamingTheField) {
       {"non_finite_limit", "default_cost_limit is not finite"},
       {"gamma_above_one", "default_cost_gamma 1.500000 is outside [0, 1]"},
       {"zero_obs", "obs_dim 0 is not positive"},
+      {"repeated_metric", "metric_names[1] 'speed' is repeated"},
+      {"unsafe_metric_name", "metric_names[0] 'speed,cost' is not a plain name"},
   };
   for (const auto& [defect, message] : cases) {
     SCOPED_TRACE(defect);

@@ -3,8 +3,12 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstring>
 #include <fstream>
+#include <string>
+#include <vector>
 
+#include "framework/host/env_instance.h"
 #include "framework/host/error.h"
 
 namespace srl::host {
@@ -93,6 +97,61 @@ TEST(PluginRegistry, RefusesIncompleteDescriptors) {
   }
   info.struct_size = 8;
   EXPECT_THROW(CheckDescriptor(&info, "f"), Error);
+}
+
+// A C plugin can return any integer in an enumeration field; the host reads it as an
+// integer (loading it as the enum would be undefined behaviour, which the sanitizer pass
+// reports) and refuses it by value.
+TEST(PluginRegistry, RefusesKindsOutsideTheEnumeration) {
+  const srl_component component{"x", "d", "{}"};
+  srl_plugin_info info{SRL_ABI_VERSION_MAJOR, 0, sizeof(srl_plugin_info), SRL_KIND_ALGORITHM, "x", "1", "d", 1,
+                       &component, nullptr};
+  const uint32_t raw = 3355443199u;  // outside the range of srl_plugin_kind's values
+  std::memcpy(&info.kind, &raw, sizeof(raw));
+  try {
+    CheckDescriptor(&info, "f");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "plugin 'f' has unknown kind -939524097");
+  }
+  srl_env_spec spec{sizeof(srl_env_spec), 3, SRL_SPACE_BOX, 1, 0, nullptr, nullptr, 10, 1.0, 0.99, 0, nullptr};
+  std::memcpy(&spec.action_kind, &raw, sizeof(raw));
+  try {
+    CheckEnvSpec(spec, "e");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "environment 'e' reports an invalid spec: action_kind -939524097 is neither Box nor Discrete");
+  }
+}
+
+// Names become folders of run directories and columns of progress files: only plain ones
+// (no '/', no '..', no separators) are accepted, and a plugin's components differ.
+TEST(PluginRegistry, RefusesNamesThatAreNotPlainOrRepeated) {
+  const srl_algo_api api{sizeof(srl_algo_api), nullptr, nullptr, nullptr, nullptr, nullptr};
+  const auto message = [&](const char* plugin, std::vector<srl_component> components) {
+    const srl_plugin_info info{SRL_ABI_VERSION_MAJOR, 0, sizeof(srl_plugin_info), SRL_KIND_ALGORITHM, plugin, "1", "d",
+                               static_cast<uint32_t>(components.size()), components.data(), &api};
+    try {
+      CheckDescriptor(&info, "f");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  // a complete table is reported as incomplete only after the names pass
+  EXPECT_EQ(message("ok", {{"a", "", "{}"}, {"b", "", "{}"}}), "plugin 'f' has an incomplete algorithm function table");
+  EXPECT_EQ(message("../up", {{"a", "", "{}"}}),
+            "plugin 'f': its name '../up' is not a plain name (1 to 64 letters, digits, '_', '-' or '.', not starting "
+            "with '.')");
+  for (const char* bad : {"", "a/b", "..", ".hidden", "a b", "a,b", "x\ny"}) {
+    SCOPED_TRACE(bad);
+    EXPECT_NE(message("ok", {{bad, "", "{}"}}).find("component name '" + std::string(bad) + "' is not a plain name"),
+              std::string::npos);
+  }
+  const std::string too_long(65, 'a');
+  EXPECT_NE(message("ok", {{too_long.c_str(), "", "{}"}}).find("is not a plain name"), std::string::npos);
+  EXPECT_EQ(message("ok", {{"a", "", "{}"}, {"b", "", "{}"}, {"a", "", "{}"}}),
+            "plugin 'f' has two components named 'a'");
 }
 
 TEST(PluginRegistry, DirectoryScanRecordsRefusalsAndKeepsGoodPlugins) {

@@ -19,6 +19,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 const double kLow[2] = {-1.0, -1.0}, kHigh[2] = {1.0, 1.0};
 const double kInverted[2] = {1.0, -1.0}, kNotFinite[2] = {kNaN, 1.0};
 const char* const kNames[2] = {"speed", nullptr};
+const char* const kRepeated[2] = {"speed", "speed"};
+const char* const kUnsafe[1] = {"speed,cost"};
 
 srl_status Create(const char*, const char* config, srl_env** out, srl_error*) {
   // the configuration is {"defect": "..."}: take the text between the last pair of quotes
@@ -38,6 +40,8 @@ srl_status Spec(const srl_env* env, srl_env_spec* s, srl_error*) {
   if (d == "non_finite_limit") s->default_cost_limit = std::numeric_limits<double>::infinity();
   if (d == "gamma_above_one") s->default_cost_gamma = 1.5;
   if (d == "zero_obs") s->obs_dim = 0;
+  if (d == "repeated_metric") s->num_metrics = 2, s->metric_names = kRepeated;
+  if (d == "unsafe_metric_name") s->metric_names = kUnsafe;
   return SRL_OK;
 }
 srl_status Reset(srl_env*, uint64_t, double* obs, srl_error*) {
@@ -55,7 +59,8 @@ const srl_component kComponents[] = {
     {"bad_spec", "reports the spec defect its configuration names",
      R"json({"defect": {"type": "string", "default": "none",
              "choices": ["none", "negative_metrics", "null_metric_name", "inverted_bounds", "non_finite_bounds",
-                         "non_finite_limit", "gamma_above_one", "zero_obs"],
+                         "non_finite_limit", "gamma_above_one", "zero_obs", "repeated_metric",
+                         "unsafe_metric_name"],
              "doc": "which field of the spec is wrong"}})json"}};
 const srl_env_api kApi = {sizeof(srl_env_api), &Create, &Destroy, &Spec, &Reset, &Step};
 
