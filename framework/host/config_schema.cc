@@ -1,6 +1,8 @@
 #include "config_schema.h"
 
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <functional>
 #include <limits>
 #include <vector>
@@ -157,8 +159,16 @@ nlohmann::json ResolveConfig(const nlohmann::json& schema, const nlohmann::json&
 
 nlohmann::json ParseSetValue(std::string_view text) {
   nlohmann::json parsed = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (parsed.is_discarded()) return std::string(text);
-  return parsed;
+  if (!parsed.is_discarded()) return parsed;
+  // a number JSON refuses only for its size would otherwise pass on as a string
+  const std::string copy(text);
+  char* end = nullptr;
+  errno = 0;
+  const double value = std::strtod(copy.c_str(), &end);
+  if (!copy.empty() && end == copy.c_str() + copy.size() && errno == ERANGE && std::isinf(value)) {
+    throw Error("'" + copy + "' is beyond the range of a double");
+  }
+  return copy;
 }
 
 }  // namespace srl::host

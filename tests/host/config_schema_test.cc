@@ -100,6 +100,14 @@ TEST(ConfigSchema, ParsesSetValues) {
   EXPECT_EQ(ParseSetValue("[32,32]"), json::array({32, 32}));
   EXPECT_EQ(ParseSetValue("terminal"), "terminal");
   EXPECT_TRUE(ParseSetValue("null").is_null());
+  // a number too large for a double is refused as such, not passed on as the string "1e400"
+  try {
+    ParseSetValue("-1e400");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "'-1e400' is beyond the range of a double");
+  }
+  EXPECT_EQ(ParseSetValue("inf"), "inf");  // not a JSON number: the schema refuses the string
 }
 
 TEST(HostConfig, NullCostSettingsTakeTheEnvironmentDefaults) {
