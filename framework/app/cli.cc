@@ -1,5 +1,6 @@
 #include "cli.h"
 
+#include <algorithm>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -75,8 +76,10 @@ json IntegerList(const std::string& option, const std::string& text) {
 int64_t StopAfter(const std::string& text) {
   if (text.empty()) return -1;
   const json n = IntegerOption("--stop-after", text);
-  if (n.is_number_unsigned() ? n.get<uint64_t>() > static_cast<uint64_t>(INT64_MAX) : n.get<int64_t>() < 0) {
-    throw Error("--stop-after '" + text + "' must be a non-negative integer");
+  const bool positive = n.is_number_unsigned() ? n.get<uint64_t>() - 1 < static_cast<uint64_t>(INT64_MAX)
+                                               : n.get<int64_t>() >= 1;
+  if (!positive) {
+    throw Error("--stop-after '" + text + "' must be a positive integer");
   }
   return n.get<int64_t>();
 }
@@ -268,11 +271,34 @@ int Describe(const std::string& name, bool as_json, const host::PluginRegistry& 
   return 0;
 }
 
+constexpr const char* kCommands[] = {"train", "list", "describe", "grid", "leaderboard", "tune"};
+
+bool IsCommand(const std::string& word) {
+  return std::find(std::begin(kCommands), std::end(kCommands), word) != std::end(kCommands);
+}
+
+// The first word that is neither an option nor the folder of --plugin-dir: the command
+// the user meant; empty when there is none.
+std::string FirstWord(const std::vector<std::string>& args) {
+  for (size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--plugin-dir") {
+      ++i;
+    } else if (args[i].rfind('-', 0) != 0) {
+      return args[i];
+    }
+  }
+  return "";
+}
+
+// Refuses an option given an empty value (`--out ''`), which would otherwise read as absent.
+const CLI::Validator kNonEmpty([](const std::string& value) { return value.empty() ? "the value is empty" : ""; },
+                               "", "non-empty");
+
 // `safe-rl-bench --algo A --env E ...` is short for `safe-rl-bench train ...`.
 std::vector<std::string> WithImplicitTrain(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   for (const std::string& s : args) {
-    if (s == "train" || s == "list" || s == "describe" || s == "grid" || s == "leaderboard" || s == "tune") return args;
+    if (IsCommand(s)) return args;
   }
   for (const std::string& s : args) {
     if (s.rfind("--algo", 0) == 0 || s.rfind("--env", 0) == 0 || s.rfind("--resume", 0) == 0) {
@@ -339,7 +365,19 @@ int RunCli(int argc, char** argv) {
   tune->add_option("spec", tune_spec, "tune spec file (format \"safe-rl-bench tune 1\")")->required();
   tune->add_option("--jobs", tune_jobs, "training processes at a time (the seeds of a point)")->check(CLI::Range(1, 256));
 
+  for (CLI::App* command : {train, leaderboard}) {
+    for (CLI::Option* option : command->get_options()) {
+      if (option->get_type_size() != 0) option->check(kNonEmpty);
+    }
+  }
+
   std::vector<std::string> args = WithImplicitTrain(argc, argv);
+  const std::string word = FirstWord(args);
+  if (!word.empty() && !IsCommand(word)) {
+    std::fprintf(stderr, "error: unknown command '%s' (commands: train, list, describe, grid, leaderboard, tune; "
+                 "see --help)\n", word.c_str());
+    return 2;
+  }
   std::reverse(args.begin(), args.end());
   try {
     app.parse(args);

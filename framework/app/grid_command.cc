@@ -40,7 +40,7 @@ int RunGrid(const std::string& spec_path, int jobs, bool dry_run, const std::vec
     return 0;
   }
 
-  std::filesystem::create_directories(out);
+  host::CreateFolder(out, "grid folder");
   const host::RunLock lock(host::RunPaths{out});  // one grid at a time writes grid-status.json
   bool interrupted = false;
   const RunStatuses status = RunTrainingProcesses(

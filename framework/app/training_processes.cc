@@ -171,7 +171,7 @@ void StopWithParentGrid() {
 RunStatuses RunTrainingProcesses(const std::vector<GridRun>& runs, int jobs, const std::vector<std::string>& plugin_dirs,
                                  const std::filesystem::path& log_dir,
                                  const std::function<void(const RunStatuses&)>& changed, bool& interrupted) {
-  std::filesystem::create_directories(log_dir);
+  host::CreateFolder(log_dir, "log folder");
   g_grid_interrupted = false;
   RunStatuses status(runs.size());
   const auto record = [&](size_t i, const char* state, const json& extra) {

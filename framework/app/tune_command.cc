@@ -187,7 +187,7 @@ int RunTune(const std::string& spec_path, int jobs, const std::vector<std::strin
     highest.push_back(p.max);
   }
   for (const std::vector<double>& point : {init, lowest, highest}) CheckRuns(host::TunePointRuns(spec, point), registry);
-  std::filesystem::create_directories(spec.out);
+  host::CreateFolder(spec.out, "tune folder");
   const host::RunLock lock(host::RunPaths{spec.out});  // one search at a time writes tune.json
 
   const auto n = static_cast<unsigned>(spec.parameters.size());

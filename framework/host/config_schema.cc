@@ -86,7 +86,7 @@ nlohmann::json CheckValue(const nlohmann::json& spec, const nlohmann::json& valu
     const std::string expected = type == "integer_array" ? "an array of integers"
                                  : type == "integer"     ? "an integer"
                                                          : "a " + type;
-    return Error(where + " must be " + expected + ", got " + TypeName(value) + " " + value.dump());
+    return Error(where + " must be " + expected + ", got " + (value.is_null() ? "null" : TypeName(value) + " " + value.dump()));
   };
   nlohmann::json out = value;
   if (type == "number") {

@@ -40,6 +40,8 @@ nlohmann::json ParseJsonStrictly(const std::string& text, const std::string& wha
 
 nlohmann::json ReadJsonFileStrictly(const std::filesystem::path& path, const std::string& kind) {
   const std::string what = kind + " '" + path.string() + "'";
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw Error("cannot read " + what + ": it is a directory");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error("cannot read " + what + ": " + std::strerror(errno));
   // read at most one byte past the cap, so that /dev/zero or a huge file is refused early

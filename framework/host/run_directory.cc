@@ -60,6 +60,12 @@ void RemoveAbandonedStagings(const std::filesystem::path& parent, const std::str
 
 }  // namespace
 
+void CreateFolder(const std::filesystem::path& dir, const std::string& what) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw Error("cannot create " + what + " '" + dir.string() + "': " + ec.message());
+}
+
 StagedRunDirectory::StagedRunDirectory(const RunPaths& final_paths) : final_(final_paths) {
   CheckCreatable(final_.root);
   std::error_code ec;

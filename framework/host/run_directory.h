@@ -28,6 +28,10 @@ std::filesystem::path DefaultRunDirectory(const std::filesystem::path& base, con
 // Fails with a clear message unless `root` does not exist and can be created.
 void CheckCreatable(const std::filesystem::path& root);
 
+// Creates folder `dir` and its parents as needed; throws Error naming `what` (e.g. "grid
+// folder"), the folder and the reason.
+void CreateFolder(const std::filesystem::path& dir, const std::string& what);
+
 // A run directory being started. It is created under a hidden temporary name beside its
 // final path (".NAME.starting-XXXXXX", with its checkpoint/ folder), filled by the caller,
 // then moved into place in one rename by Publish, so that a run directory either does not

@@ -32,3 +32,8 @@ add_dependencies(trace_test safe-rl-bench srl_classic srl_ppo)
 
 srl_add_test(crash_test SOURCES crash_test.cc cli_runner.cc LIBRARIES nlohmann_json::nlohmann_json)
 add_dependencies(crash_test safe-rl-bench srl_classic srl_ppo)
+
+srl_add_test(bad_input_test SOURCES bad_input_test.cc cli_runner.cc LIBRARIES nlohmann_json::nlohmann_json)
+target_compile_definitions(bad_input_test PRIVATE SRL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+add_dependencies(bad_input_test safe-rl-bench srl_classic srl_ppo srl_focops srl_cpo srl_ppo_lagrangian
+  srl_trpo_lagrangian srl_pcpo srl_mujoco test_bad_env test_bad_spec test_wrong_major)

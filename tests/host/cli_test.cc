@@ -137,7 +137,7 @@ TEST(Cli, StrictJsonAndOptionValues) {
   ExpectRefused("--algo ppo --env cartsafe --trace-iterations 1,,2", {"--trace-iterations '1,,2': item 2 is empty"});
   ExpectRefused("--algo ppo --env cartsafe --trace-iterations 1,2,", {"item 3 is empty"});
   ExpectRefused("--algo ppo --env cartsafe --trace-iterations 0", {"'trace_iterations'[0] = 0 is below its minimum 1"});
-  ExpectRefused("--algo ppo --env cartsafe --stop-after -1", {"--stop-after '-1' must be a non-negative integer"});
+  ExpectRefused("--algo ppo --env cartsafe --stop-after -1", {"--stop-after '-1' must be a positive integer"});
   ExpectRefused("--algo ppo --env cartsafe --stop-after 2x", {"--stop-after '2x' is not an integer"});
 }
 
