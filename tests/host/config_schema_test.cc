@@ -57,7 +57,7 @@ TEST(ConfigSchema, RefusesBadValuesNamingTheKey) {
   EXPECT_EQ(ErrorOf({{"mode", "c"}}), "plugin 'x': 'mode' = \"c\" is not one of [\"a\",\"b\"]");
   EXPECT_EQ(ErrorOf({{"sizes", json::array({64, 0})}}), "plugin 'x': 'sizes'[1] = 0 is below its minimum 1");
   EXPECT_EQ(ErrorOf({{"sizes", json::array()}}), "plugin 'x': 'sizes' must be an array of integers, got array []");
-  EXPECT_EQ(ErrorOf({{"rate", nullptr}}), "plugin 'x': 'rate' must be a number, got null null");
+  EXPECT_EQ(ErrorOf({{"rate", nullptr}}), "plugin 'x': 'rate' must be a number, got null");
   EXPECT_EQ(ErrorOf(json::array({1})), "plugin 'x': configuration must be a JSON object, got [1]");
 }
 
