@@ -2,8 +2,10 @@
 
 #include <cmath>
 #include <numeric>
+#include <span>
 #include <string>
 
+#include "framework/core/shuffle.h"
 #include "srl/sdk/status.h"
 
 namespace srl::host {
@@ -155,9 +157,7 @@ srl_status PolicyServer<T>::Permutation(void* ctx, int64_t* out, int64_t count, 
   return sdk::Guard(err, [&] {
     if (count < 0) throw sdk::Error(SRL_ERR_INVALID_ARGUMENT, "negative permutation size");
     std::iota(out, out + count, int64_t{0});
-    // Fisher-Yates from the run's algorithm stream
-    Rng& rng = Self<T>(ctx).rng_;
-    for (int64_t i = count - 1; i > 0; --i) std::swap(out[i], out[rng.Below(static_cast<uint64_t>(i) + 1)]);
+    Shuffle(std::span<int64_t>(out, static_cast<size_t>(count)), Self<T>(ctx).rng_);  // the algorithm stream
   });
 }
 

@@ -11,14 +11,16 @@
 #include <nlohmann/json.hpp>
 
 #include "algo_instance.h"
+#include "critics.h"
 #include "framework/core/adam.h"
-#include "framework/core/mlp.h"
 #include "framework/core/normalizer.h"
 #include "framework/core/policy.h"
 #include "host_config.h"
 #include "plugin_registry.h"
 #include "policy_server.h"
 #include "progress_log.h"
+#include "progress_row.h"
+#include "run_counters.h"
 #include "run_directory.h"
 #include "run_setup.h"
 #include "sampler.h"
@@ -56,16 +58,37 @@ class Trainer {
   // The progress row of the last iteration (empty before the first).
   const nlohmann::ordered_json& last_row() const { return last_row_; }
 
+ // Calls `archive(field)` for every field of the run's resumable state, in checkpoint
+  // order: the one description that CheckpointSaver and CheckpointLoader both follow.
+  // `progress` and `binding` are the progress files' record and the run's binding document,
+  // which the caller takes from or gives to the progress log and the binding check.
+  template <typename Archive>
+  void TransferState(Archive& archive, ProgressState& progress, std::string& binding);
+
  private:
+  // The steps of one iteration, in order.
   void Iterate();
-  // Fits one critic to `targets` with `epochs` passes over the batch; returns its final mean
-  // squared error.
-  double FitCritic(AlignedVector<NetScalar>& params, Adam<NetScalar>& optimizer,
-                   const std::vector<double>& targets, int epochs, double lr);
-  // Reward or cost advantages and targets over the batch's per-instance segments.
-  void Advantages(const AlignedVector<NetScalar>& params, const std::vector<double>& signal, double gamma,
-                  std::vector<double>& advantages, std::vector<double>& targets);
-  std::string SaveCheckpoint() const;
+  bool TracesIteration() const;
+  // Reward and cost estimates of the batch just sampled.
+  struct BatchEstimates {
+    Estimates reward, cost;
+    std::vector<double> advantages, cost_advantages;  // standardized, as the update sees them
+  };
+  BatchEstimates Estimate();
+  // J_C the update is given: the mean cost return of the episodes that ended in the batch;
+  // without any, of the window; without a window, of the episodes the batch cut.
+  double BatchCostReturn() const;
+  // The algorithm's update and the critics' fit (beside it or after it, by the schedule).
+  struct UpdateOutcome {
+    nlohmann::json stats;
+    Critics::Losses losses;
+    double kl = 0.0, entropy = 0.0;
+  };
+  UpdateOutcome Update(const BatchEstimates& estimates, double cost_return, double lr_scale);
+  void WriteTrace() const;
+  void CheckpointIfDue();
+
+  std::string SaveCheckpoint();
   void LoadCheckpoint(const std::string& payload);
   // What binds a checkpoint to its run: the components and resolved configurations.
   nlohmann::json BindingDocument() const;
@@ -81,30 +104,45 @@ class Trainer {
   AlgoInstance algo_;
   Policy<NetScalar> policy_;
   Adam<NetScalar> policy_optimizer_;
-  Mlp<NetScalar> critic_;
-  AlignedVector<NetScalar> value_params_, cost_value_params_;
-  Adam<NetScalar> value_optimizer_, cost_value_optimizer_;
-  Mlp<NetScalar>::Workspace critic_ws_;
+  Critics critics_;
   RunningNormalizer normalizer_;
-  Rng algo_rng_, critic_rng_;
+  Rng algo_rng_;
   PolicyServer<NetScalar> server_;
   std::unique_ptr<RunLock> lock_;  // held from Start or Resume on
   std::unique_ptr<ProgressLog> log_;
   Rollout rollout_;
-
-  // the run's progress, all in the checkpoint
-  int64_t iteration_ = 0;
-  int64_t total_steps_ = 0;
-  double cumulative_violation_ = 0.0;
-  int64_t violating_iterations_ = 0;
-  double cumulative_cost_ = 0.0;
-  double elapsed_before_ = 0.0;  // wall seconds of earlier sessions of this run
-  double rollout_seconds_ = 0.0;  // sampling time of all iterations so far
-  double update_seconds_ = 0.0;   // advantage, critic and policy-update time so far
-  std::deque<EpisodeRecord> window_;
+  RunCounters counters_;  // all in the checkpoint, with the networks, streams and last_row_
   nlohmann::ordered_json last_row_;
   std::chrono::steady_clock::time_point session_start_;
 };
+
+template <typename Archive>
+void Trainer::TransferState(Archive& a, ProgressState& progress, std::string& binding) {
+  a(counters_.iteration);
+  a(counters_.total_steps);
+  a(counters_.cumulative_violation);
+  a(counters_.violating_iterations);
+  a(counters_.cumulative_cost);
+  a(counters_.elapsed_before);
+  a(counters_.rollout_seconds);
+  a(counters_.update_seconds);
+  a(policy_.params());
+  a(policy_optimizer_);
+  a(critics_.value_params());
+  a(critics_.value_optimizer());
+  a(critics_.cost_value_params());
+  a(critics_.cost_value_optimizer());
+  a(normalizer_);
+  for (Rng& rng : sampler_.reset_rngs()) a(rng);
+  for (Rng& rng : sampler_.action_rngs()) a(rng);
+  a(algo_rng_);
+  a(critics_.minibatch_rng());
+  a(counters_.window);
+  a(last_row_);
+  a(algo_);
+  a(progress);
+  a(binding);
+}
 
 }  // namespace srl::host
 
