@@ -396,10 +396,7 @@ int RunCli(int argc, char** argv) {
     if (*train) return Train(t, plugin_dirs, registry);
     if (*grid) return RunGrid(grid_spec, grid_jobs, grid_dry_run, plugin_dirs, registry);
     if (*tune) return RunTune(tune_spec, tune_jobs, plugin_dirs, registry);
-  } catch (const Error& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 1;
-  } catch (const std::exception& e) {
+  } catch (const std::exception& e) {  // srl::host::Error and any other
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;
   }

@@ -7,7 +7,6 @@
 #include "focops_loss.h"
 #include "srl/sdk/algorithm.h"
 #include "srl/sdk/lagrange_multiplier.h"
-#include "srl/sdk/plugin.h"
 #include "srl/sdk/schema.h"
 
 namespace srl::focops {
@@ -61,15 +60,8 @@ class Focops : public sdk::Algorithm {
   sdk::LagrangeMultiplier nu_;
 };
 
-std::unique_ptr<sdk::Algorithm> Make(std::string_view, const nlohmann::json& config) {
-  return std::make_unique<Focops>(config);
-}
-
-const srl_component kComponents[] = {
-    {"focops", "FOCOPS (continuous and discrete actions): first-order update in policy space", kSchema.c_str()}};
-
 }  // namespace
 }  // namespace srl::focops
 
-SRL_PLUGIN(SRL_KIND_ALGORITHM, "focops", "1.0.0", "First Order Constrained Optimization in Policy Space",
-           srl::focops::kComponents, &srl::sdk::AlgoAdapter<&srl::focops::Make>::kApi)
+SRL_ALGORITHM_PLUGIN(srl::focops::Focops, "focops", "1.0.0", "First Order Constrained Optimization in Policy Space",
+                     "FOCOPS (continuous and discrete actions): first-order update in policy space", srl::focops::kSchema)

@@ -4,7 +4,6 @@
 
 #include "srl/sdk/algorithm.h"
 #include "srl/sdk/clipped_surrogate.h"
-#include "srl/sdk/plugin.h"
 #include "srl/sdk/schema.h"
 
 namespace srl::ppo {
@@ -28,15 +27,8 @@ class Ppo : public sdk::Algorithm {
   sdk::EpochSettings epochs_;
 };
 
-std::unique_ptr<sdk::Algorithm> Make(std::string_view, const nlohmann::json& config) {
-  return std::make_unique<Ppo>(config);
-}
-
-const srl_component kComponents[] = {
-    {"ppo", "PPO with the clipped surrogate; ignores cost (unconstrained baseline)", kSchema.c_str()}};
-
 }  // namespace
 }  // namespace srl::ppo
 
-SRL_PLUGIN(SRL_KIND_ALGORITHM, "ppo", "1.0.0", "Proximal Policy Optimization (clipped)",
-           srl::ppo::kComponents, &srl::sdk::AlgoAdapter<&srl::ppo::Make>::kApi)
+SRL_ALGORITHM_PLUGIN(srl::ppo::Ppo, "ppo", "1.0.0", "Proximal Policy Optimization (clipped)",
+                     "PPO with the clipped surrogate; ignores cost (unconstrained baseline)", srl::ppo::kSchema)

@@ -6,7 +6,6 @@
 #include "srl/sdk/algorithm.h"
 #include "srl/sdk/clipped_surrogate.h"
 #include "srl/sdk/lagrange_multiplier.h"
-#include "srl/sdk/plugin.h"
 #include "srl/sdk/schema.h"
 
 namespace srl::ppo_lagrangian {
@@ -44,15 +43,8 @@ class PpoLagrangian : public sdk::Algorithm {
   sdk::LagrangeMultiplier lambda_;
 };
 
-std::unique_ptr<sdk::Algorithm> Make(std::string_view, const nlohmann::json& config) {
-  return std::make_unique<PpoLagrangian>(config);
-}
-
-const srl_component kComponents[] = {
-    {"ppo_lagrangian", "PPO on (A - lambda Ac) / (1 + lambda) with a learned multiplier", kSchema.c_str()}};
-
 }  // namespace
 }  // namespace srl::ppo_lagrangian
 
-SRL_PLUGIN(SRL_KIND_ALGORITHM, "ppo_lagrangian", "1.0.0", "PPO-Lagrangian",
-           srl::ppo_lagrangian::kComponents, &srl::sdk::AlgoAdapter<&srl::ppo_lagrangian::Make>::kApi)
+SRL_ALGORITHM_PLUGIN(srl::ppo_lagrangian::PpoLagrangian, "ppo_lagrangian", "1.0.0", "PPO-Lagrangian",
+                     "PPO on (A - lambda Ac) / (1 + lambda) with a learned multiplier", srl::ppo_lagrangian::kSchema)

@@ -5,7 +5,6 @@
 
 #include "srl/sdk/algorithm.h"
 #include "srl/sdk/lagrange_multiplier.h"
-#include "srl/sdk/plugin.h"
 #include "srl/sdk/schema.h"
 #include "srl/sdk/trust_region.h"
 
@@ -57,15 +56,8 @@ class TrpoLagrangian : public sdk::Algorithm {
   sdk::LagrangeMultiplier lambda_;
 };
 
-std::unique_ptr<sdk::Algorithm> Make(std::string_view, const nlohmann::json& config) {
-  return std::make_unique<TrpoLagrangian>(config);
-}
-
-const srl_component kComponents[] = {
-    {"trpo_lagrangian", "TRPO on (A - lambda Ac) / (1 + lambda) with a learned multiplier", kSchema.c_str()}};
-
 }  // namespace
 }  // namespace srl::trpo_lagrangian
 
-SRL_PLUGIN(SRL_KIND_ALGORITHM, "trpo_lagrangian", "1.0.0", "TRPO-Lagrangian", srl::trpo_lagrangian::kComponents,
-           &srl::sdk::AlgoAdapter<&srl::trpo_lagrangian::Make>::kApi)
+SRL_ALGORITHM_PLUGIN(srl::trpo_lagrangian::TrpoLagrangian, "trpo_lagrangian", "1.0.0", "TRPO-Lagrangian",
+                     "TRPO on (A - lambda Ac) / (1 + lambda) with a learned multiplier", srl::trpo_lagrangian::kSchema)

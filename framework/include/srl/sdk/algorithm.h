@@ -5,9 +5,11 @@
 
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <string_view>
 
 #include "srl/abi/srl_algo.h"
+#include "srl/sdk/plugin.h"
 #include "srl/sdk/policy_service.h"
 #include "srl/sdk/status.h"
 
@@ -58,6 +60,30 @@ struct AlgoAdapter {
                                         &LoadState};
 };
 
+// The `Make` of a library with one algorithm: builds an `A` from its resolved
+// configuration, whatever the component's name.
+template <typename A>
+std::unique_ptr<Algorithm> MakeFromConfig(std::string_view, const nlohmann::json& config) {
+  return std::make_unique<A>(config);
+}
+
+// A schema held as a std::string or a C string, as the component table stores it.
+inline const char* SchemaText(const std::string& schema) { return schema.c_str(); }
+inline const char* SchemaText(const char* schema) { return schema; }
+
 }  // namespace srl::sdk
+
+// Defines the entry point of a library with one algorithm, at global scope:
+//   SRL_ALGORITHM_PLUGIN(srl::ppo::Ppo, "ppo", "1.0.0", "library line", "component line",
+//                        kSchema)
+// `Class` derives from sdk::Algorithm and is constructed from the resolved configuration;
+// the component has the library's name; `schema` is a std::string or a C string.
+#define SRL_ALGORITHM_PLUGIN(Class, name, version, description, component_description, schema)            \
+  namespace srl_algorithm_plugin {                                                                        \
+  const srl_component kComponents[] = {{name, component_description, ::srl::sdk::SchemaText(schema)}};                \
+  }                                                                                                       \
+  SRL_PLUGIN(SRL_KIND_ALGORITHM, name, version, description, srl_algorithm_plugin::kComponents,           \
+             &::srl::sdk::AlgoAdapter<&::srl::sdk::MakeFromConfig<Class>>::kApi)
+
 
 #endif  // SRL_SDK_ALGORITHM_H_

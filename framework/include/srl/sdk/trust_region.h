@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <span>
 #include <vector>
 
@@ -31,11 +32,8 @@ inline constexpr const char* kCostConstraintSchema = R"json({
                  "doc": "c = (J_C - b) per step of a mean-length episode (discounted horizon), like the surrogate; or J_C - b"}
 })json";
 
-// The linearized constraint c + b'd <= 0 of CPO and PCPO: the surrogate is the mean of
-// r_i times the centered, unstandardized cost advantage (a per-step change of cost), so c
-// is the violation per step unless `per_step` is false: J_C - b over the discounted
-// horizon sum_{t<L} gamma_c^t of a mean-length episode L (L itself when gamma_c = 1).
-// sum_{t<L} gamma^t; with no episode length known (none ended in the batch), 1 / (1 - gamma)
+// sum_{t<L} gamma^t, the discounted horizon of an episode of `length` L (L itself when
+// gamma = 1); with no episode length known (none ended in the batch), 1 / (1 - gamma)
 // (gamma < 1) or 1.
 inline double DiscountedHorizon(double gamma, double length) {
   const bool known = std::isfinite(length) && length > 0;
@@ -43,6 +41,10 @@ inline double DiscountedHorizon(double gamma, double length) {
   return known ? (1.0 - std::pow(gamma, length)) / (1.0 - gamma) : 1.0 / (1.0 - gamma);
 }
 
+// The linearized constraint c + b'd <= 0 of CPO and PCPO: the surrogate is the mean of
+// r_i times the centered, unstandardized cost advantage (a per-step change of cost), so c
+// is the violation per step unless `per_step` is false: J_C - b over the discounted
+// horizon of a mean-length episode (DiscountedHorizon with gamma_c).
 struct CostConstraint {
   double c;
   std::vector<double> cost_advantages;
@@ -185,6 +187,56 @@ inline LineSearchResult BacktrackingLineSearch(const PolicyService& policy, std:
   policy.SetParams(theta_k);
   return LineSearchResult{-1, evaluate()};
 }
+
+// What CPO and PCPO share around their own step direction: the batch's samples and
+// advantages, the linearized cost constraint, theta_k and the surrogates there, and the
+// backtracking line search with CPO's acceptance tests.
+class ConstrainedStepFrame {
+ public:
+  ConstrainedStepFrame(const srl_batch& batch, const PolicyService& policy, const TrustRegionSettings& settings,
+                       bool per_step_cost)
+      : batch_(batch),
+        policy_(policy),
+        settings_(settings),
+        samples_(AllSamples(batch.num_samples)),
+        advantages_(batch.advantages, batch.num_samples),
+        constraint_(LinearizedCostConstraint(batch, per_step_cost)),
+        theta_k_(policy.GetParams()),
+        old_(Evaluate()) {}
+
+  const std::vector<int64_t>& samples() const { return samples_; }
+  std::span<const double> advantages() const { return advantages_; }
+  const CostConstraint& constraint() const { return constraint_; }
+  // The surrogates at the policy's current theta.
+  Surrogates Evaluate() const {
+    return EvaluateSurrogates(policy_, batch_, samples_, advantages_, constraint_.cost_advantages);
+  }
+
+  // Backtracks from theta_k along -x (BacktrackingLineSearch), accepting a step by
+  // ConstrainedStepAccepted with `require_improvement`; returns `stats` with the line
+  // search's backtrack_step, kl and surrogate_loss added.
+  nlohmann::json Search(std::span<const double> x, bool require_improvement, nlohmann::json stats) const {
+    const LineSearchResult search = BacktrackingLineSearch(
+        policy_, theta_k_, x, settings_.backtrack_ratio, settings_.backtrack_iterations, [&] { return Evaluate(); },
+        [&](const Surrogates& now) {
+          return ConstrainedStepAccepted(now, old_, require_improvement, constraint_.c, settings_.target_kl);
+        });
+    stats["backtrack_step"] = search.accepted_step;
+    stats["kl"] = search.final.mean_kl;
+    stats["surrogate_loss"] = search.final.loss;
+    return stats;
+  }
+
+ private:
+  const srl_batch& batch_;
+  const PolicyService& policy_;
+  const TrustRegionSettings& settings_;
+  std::vector<int64_t> samples_;
+  std::span<const double> advantages_;
+  CostConstraint constraint_;
+  std::vector<double> theta_k_;
+  Surrogates old_;
+};
 
 }  // namespace srl::sdk
 
