@@ -24,7 +24,7 @@ add_custom_target(srl_commit_header
   COMMENT "Recording the host commit")
 
 add_library(srl_host STATIC
-  host/checkpoint.cc host/config_schema.cc host/env_instance.cc host/algo_instance.cc host/grid_spec.cc host/json_file.cc host/leaderboard.cc host/machine.cc host/tune_spec.cc
+  host/checkpoint.cc host/config_schema.cc host/env_instance.cc host/algo_instance.cc host/json_file.cc host/machine.cc
   host/host_config.cc host/plugin_registry.cc host/policy_server.cc host/progress_log.cc
   host/run_directory.cc host/run_setup.cc host/sampler.cc host/suggest.cc host/thread_pool.cc host/trace.cc host/trainer.cc host/critics.cc host/run_counters.cc host/progress_row.cc host/memory_estimate.cc)
 target_include_directories(srl_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}
@@ -36,8 +36,14 @@ target_compile_definitions(srl_host PUBLIC BOOST_DLL_USE_STD_FS
   PRIVATE SRL_BUILD_PLUGIN_DIR="${SRL_PLUGIN_OUTPUT_DIR}"
           SRL_INSTALL_PLUGIN_DIR="${SRL_INSTALL_PLUGIN_DIR}")
 
+# Experiments: many runs (grid and tune specs, the leaderboard over run directories).
+add_library(srl_experiment STATIC experiment/grid_spec.cc experiment/leaderboard.cc experiment/tune_spec.cc)
+target_include_directories(srl_experiment PRIVATE ${CMAKE_BINARY_DIR}/generated)
+add_dependencies(srl_experiment srl_commit_header)
+target_link_libraries(srl_experiment PUBLIC srl_host)
+
 add_executable(safe-rl-bench app/main.cc app/cli.cc app/grid_command.cc app/progress_display.cc
   app/training_processes.cc app/tune_command.cc)
-target_link_libraries(safe-rl-bench PRIVATE srl_host CLI11::CLI11 NLopt::nlopt)
+target_link_libraries(safe-rl-bench PRIVATE srl_experiment CLI11::CLI11 NLopt::nlopt)
 install(TARGETS safe-rl-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/srl DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

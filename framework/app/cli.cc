@@ -17,7 +17,7 @@
 #include "framework/host/error.h"
 #include "framework/host/host_config.h"
 #include "framework/host/json_file.h"
-#include "framework/host/leaderboard.h"
+#include "framework/experiment/leaderboard.h"
 #include "framework/host/plugin_registry.h"
 #include "framework/host/run_setup.h"
 #include "framework/host/suggest.h"
@@ -186,14 +186,14 @@ int Train(const TrainArgs& a, const std::vector<std::string>& plugin_dirs, const
 }
 
 int Leaderboard(const std::vector<std::string>& roots, const std::string& out, const std::string& format,
-                const host::LeaderboardOptions& options) {
+                const experiment::LeaderboardOptions& options) {
   const std::vector<std::filesystem::path> dirs =
-      host::FindRunDirectories(std::vector<std::filesystem::path>(roots.begin(), roots.end()));
-  const nlohmann::ordered_json board = host::BuildLeaderboard(dirs, options);
+      experiment::FindRunDirectories(std::vector<std::filesystem::path>(roots.begin(), roots.end()));
+  const nlohmann::ordered_json board = experiment::BuildLeaderboard(dirs, options);
   for (const auto& e : board["excluded"]) {
     std::fprintf(stderr, "left out %s: %s\n", e["dir"].get<std::string>().c_str(), e["reason"].get<std::string>().c_str());
   }
-  const std::string text = format == "md" ? host::LeaderboardMarkdown(board) : board.dump(2) + "\n";
+  const std::string text = format == "md" ? experiment::LeaderboardMarkdown(board) : board.dump(2) + "\n";
   if (out.empty()) {
     std::fwrite(text.data(), 1, text.size(), stdout);
   } else {
@@ -349,7 +349,7 @@ int RunCli(int argc, char** argv) {
 
   std::vector<std::string> board_roots;
   std::string board_out, board_format = "json";
-  host::LeaderboardOptions board_options;
+  experiment::LeaderboardOptions board_options;
   CLI::App* leaderboard = app.add_subcommand("leaderboard", "aggregate finished runs into leaderboard JSON or a markdown table");
   leaderboard->add_option("runs", board_roots, "run directories, or folders searched for them")->required();
   leaderboard->add_option("-o,--output", board_out, "write here (atomically) instead of standard output");

@@ -5,7 +5,7 @@
 
 #include "framework/host/checkpoint.h"
 #include "framework/host/error.h"
-#include "framework/host/grid_spec.h"
+#include "framework/experiment/grid_spec.h"
 #include "framework/host/json_file.h"
 #include "framework/host/run_directory.h"
 #include "training_processes.h"
@@ -13,20 +13,20 @@
 namespace srl::app {
 
 using host::Error;
-using host::GridRun;
-using host::GridRunState;
+using experiment::GridRun;
+using experiment::GridRunState;
 using nlohmann::json;
 
 int RunGrid(const std::string& spec_path, int jobs, bool dry_run, const std::vector<std::string>& plugin_dirs,
             const host::PluginRegistry& registry) {
   const json spec = host::ReadJsonFileStrictly(spec_path, "grid spec");
   const std::filesystem::path cwd = std::filesystem::current_path();
-  const std::vector<GridRun> runs = host::ExpandGrid(spec, cwd);
+  const std::vector<GridRun> runs = experiment::ExpandGrid(spec, cwd);
   CheckRuns(runs, registry);  // unknown names, bad settings and changed runs fail before anything starts
-  const std::filesystem::path out = host::GridOutput(spec, cwd);
+  const std::filesystem::path out = experiment::GridOutput(spec, cwd);
 
   std::vector<GridRunState> states;
-  for (const GridRun& run : runs) states.push_back(host::StateOf(run));
+  for (const GridRun& run : runs) states.push_back(experiment::StateOf(run));
   if (dry_run) {
     for (size_t i = 0; i < runs.size(); ++i) {
       const char* what = states[i] == GridRunState::kFinished ? "skip (finished)"

@@ -28,8 +28,8 @@ extern char** environ;
 namespace srl::app {
 
 using host::Error;
-using host::GridRun;
-using host::GridRunState;
+using experiment::GridRun;
+using experiment::GridRunState;
 using nlohmann::json;
 
 // The command line of one run's training process.
@@ -52,11 +52,11 @@ void CheckRuns(const std::vector<GridRun>& runs, const host::PluginRegistry& reg
   for (const GridRun& run : runs) {
     host::RunSetup setup;
     try {
-      setup = host::ResolveRunSetup(registry, run.algo, run.env, host::GridRunUserConfig(run));
+      setup = host::ResolveRunSetup(registry, run.algo, run.env, experiment::GridRunUserConfig(run));
     } catch (const Error& e) {
       throw Error("run '" + run.name + "': " + e.what());
     }
-    const GridRunState state = host::StateOf(run);
+    const GridRunState state = experiment::StateOf(run);
     if (state != GridRunState::kFinished && state != GridRunState::kResume) continue;
     const std::filesystem::path config = run.dir / "config.json";
     std::string difference;
@@ -180,7 +180,7 @@ RunStatuses RunTrainingProcesses(const std::vector<GridRun>& runs, int jobs, con
   };
   const auto write_status = [&] { changed(status); };
   std::vector<GridRunState> states;
-  for (const GridRun& run : runs) states.push_back(host::StateOf(run));
+  for (const GridRun& run : runs) states.push_back(experiment::StateOf(run));
   std::vector<size_t> queue;
   for (size_t i = 0; i < runs.size(); ++i) {
     if (states[i] == GridRunState::kFinished) {
@@ -242,7 +242,7 @@ RunStatuses RunTrainingProcesses(const std::vector<GridRun>& runs, int jobs, con
     running.erase(it);
     const int code = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : 128 + WTERMSIG(wstatus);
     ++done;
-    if (code == 0 && host::StateOf(runs[i]) == GridRunState::kFinished) {
+    if (code == 0 && experiment::StateOf(runs[i]) == GridRunState::kFinished) {
       record(i, "finished", {{"seconds", seconds}});
       std::printf("[%zu/%zu] finished %s (%.0f s)\n", done, queue.size(), runs[i].name.c_str(), seconds);
     } else if (g_grid_interrupted) {

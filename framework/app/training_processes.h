@@ -10,18 +10,18 @@
 #include <string>
 #include <vector>
 
-#include "framework/host/grid_spec.h"
+#include "framework/experiment/grid_spec.h"
 #include "framework/host/plugin_registry.h"
 
 namespace srl::app {
 
 // The command line that trains `run` from `state` (kNew or kResume).
-std::vector<std::string> TrainCommand(const host::GridRun& run, host::GridRunState state,
+std::vector<std::string> TrainCommand(const experiment::GridRun& run, experiment::GridRunState state,
                                       const std::vector<std::string>& plugin_dirs);
 // Resolves every run's configuration as `train` would (so a bad setting of a spec is
 // refused before anything starts) and compares each run already on disk with it. Throws
 // Error naming the first bad setting, or every run whose config.json differs.
-void CheckRuns(const std::vector<host::GridRun>& runs, const host::PluginRegistry& registry);
+void CheckRuns(const std::vector<experiment::GridRun>& runs, const host::PluginRegistry& registry);
 
 // `argv` as a shell-quoted `safe-rl-bench ...` line, for dry runs.
 std::string QuotedCommand(const std::vector<std::string>& argv);
@@ -44,7 +44,7 @@ using RunStatuses = std::vector<nlohmann::json>;
 // resumably) and sets `interrupted`. Finished runs are not touched; a directory that exists
 // without config.json is recorded as failed and left alone; a started run whose lock another
 // process holds is recorded as running elsewhere and left alone.
-RunStatuses RunTrainingProcesses(const std::vector<host::GridRun>& runs, int jobs,
+RunStatuses RunTrainingProcesses(const std::vector<experiment::GridRun>& runs, int jobs,
                                  const std::vector<std::string>& plugin_dirs, const std::filesystem::path& log_dir,
                                  const std::function<void(const RunStatuses&)>& changed, bool& interrupted);
 

@@ -13,9 +13,9 @@
 #include "framework/host/checkpoint.h"
 #include "framework/host/error.h"
 #include "framework/host/json_file.h"
-#include "framework/host/leaderboard.h"
+#include "framework/experiment/leaderboard.h"
 #include "framework/host/run_directory.h"
-#include "framework/host/tune_spec.h"
+#include "framework/experiment/tune_spec.h"
 #include "training_processes.h"
 
 namespace srl::app {
@@ -33,18 +33,18 @@ struct Evaluation {
 
 class Search {
  public:
-  Search(const host::TuneSpec& spec, std::string spec_path, int jobs, std::vector<std::string> plugin_dirs)
+  Search(const experiment::TuneSpec& spec, std::string spec_path, int jobs, std::vector<std::string> plugin_dirs)
       : spec_(spec), spec_path_(std::move(spec_path)), jobs_(jobs), plugin_dirs_(std::move(plugin_dirs)) {}
 
   // The (rounded, in-bounds) point `x` trained and evaluated, or its earlier evaluation.
   const Evaluation& Evaluate(const std::vector<double>& x) {
     std::vector<double> point(x.size());
     for (size_t i = 0; i < x.size(); ++i) {
-      const host::TuneParameter& p = spec_.parameters[i];
-      point[i] = std::clamp(host::RoundForTuning(x[i]), p.min, p.max);
+      const experiment::TuneParameter& p = spec_.parameters[i];
+      point[i] = std::clamp(experiment::RoundForTuning(x[i]), p.min, p.max);
     }
     if (const auto it = cache_.find(point); it != cache_.end()) return it->second;
-    const std::vector<host::GridRun> runs = host::TunePointRuns(spec_, point);
+    const std::vector<experiment::GridRun> runs = experiment::TunePointRuns(spec_, point);
     std::printf("evaluation %zu: %s\n", cache_.size() + 1, runs.front().dir.parent_path().filename().string().c_str());
     std::fflush(stdout);
     bool interrupted = false;
@@ -58,7 +58,7 @@ class Search {
       }
       dirs.push_back(runs[i].dir);
     }
-    const ordered_json board = host::BuildLeaderboard(dirs, host::LeaderboardOptions{});
+    const ordered_json board = experiment::BuildLeaderboard(dirs, experiment::LeaderboardOptions{});
     if (!board["excluded"].empty()) {
       throw Error("tune: cannot evaluate " + board["excluded"][0]["dir"].get<std::string>() + ": " +
                   board["excluded"][0]["reason"].get<std::string>());
@@ -104,7 +104,7 @@ class Search {
   struct Interrupted {};
 
  private:
-  const host::TuneSpec& spec_;
+  const experiment::TuneSpec& spec_;
   std::string spec_path_;
   int jobs_;
   std::vector<std::string> plugin_dirs_;
@@ -114,7 +114,7 @@ class Search {
 
 struct Callback {
   Search* search;
-  const host::TuneSpec* spec;
+  const experiment::TuneSpec* spec;
   std::string error;
   bool interrupted = false;
 };
@@ -144,10 +144,10 @@ void OnTuneSignal(int) {
 
 // NLopt searches the unit box; u_i in [0, 1] is the parameter min_i + u_i (max_i - min_i),
 // so that parameters of any scale get steps of the same size.
-std::vector<double> FromUnitBox(const host::TuneSpec& spec, const double* u) {
+std::vector<double> FromUnitBox(const experiment::TuneSpec& spec, const double* u) {
   std::vector<double> x(spec.parameters.size());
   for (size_t i = 0; i < x.size(); ++i) {
-    const host::TuneParameter& p = spec.parameters[i];
+    const experiment::TuneParameter& p = spec.parameters[i];
     x[i] = p.min + u[i] * (p.max - p.min);
   }
   return x;
@@ -178,22 +178,22 @@ double CostConstraint(unsigned, const double* u, double*, void* data) {
 int RunTune(const std::string& spec_path, int jobs, const std::vector<std::string>& plugin_dirs,
             const host::PluginRegistry& registry) {
   const json doc = host::ReadJsonFileStrictly(spec_path, "tune spec");
-  const host::TuneSpec spec = host::ParseTuneSpec(doc, std::filesystem::current_path());
+  const experiment::TuneSpec spec = experiment::ParseTuneSpec(doc, std::filesystem::current_path());
   // every setting, at the start and at both corners of the box, is checked before any run
   std::vector<double> init, lowest, highest;
-  for (const host::TuneParameter& p : spec.parameters) {
+  for (const experiment::TuneParameter& p : spec.parameters) {
     init.push_back(p.init);
     lowest.push_back(p.min);
     highest.push_back(p.max);
   }
-  for (const std::vector<double>& point : {init, lowest, highest}) CheckRuns(host::TunePointRuns(spec, point), registry);
+  for (const std::vector<double>& point : {init, lowest, highest}) CheckRuns(experiment::TunePointRuns(spec, point), registry);
   host::CreateFolder(spec.out, "tune folder");
   const host::RunLock lock(host::RunPaths{spec.out});  // one search at a time writes tune.json
 
   const auto n = static_cast<unsigned>(spec.parameters.size());
   nlopt::opt opt(spec.method == "cobyla" ? nlopt::LN_COBYLA : nlopt::LN_BOBYQA, n);
   std::vector<double> x;
-  for (const host::TuneParameter& p : spec.parameters) x.push_back((p.init - p.min) / (p.max - p.min));
+  for (const experiment::TuneParameter& p : spec.parameters) x.push_back((p.init - p.min) / (p.max - p.min));
   opt.set_lower_bounds(std::vector<double>(n, 0.0));
   opt.set_upper_bounds(std::vector<double>(n, 1.0));
   opt.set_initial_step(std::vector<double>(n, 0.25));

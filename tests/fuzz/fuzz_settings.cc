@@ -9,10 +9,10 @@
 
 #include "framework/host/config_schema.h"
 #include "framework/host/error.h"
-#include "framework/host/grid_spec.h"
+#include "framework/experiment/grid_spec.h"
 #include "framework/host/host_config.h"
 #include "framework/host/json_file.h"
-#include "framework/host/tune_spec.h"
+#include "framework/experiment/tune_spec.h"
 
 using srl::host::Error;
 
@@ -34,14 +34,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   } catch (const Error&) {
   }
   try {
-    for (const srl::host::GridRun& run : srl::host::ExpandGrid(doc, "/fuzz")) srl::host::GridRunUserConfig(run);
+    for (const srl::experiment::GridRun& run : srl::experiment::ExpandGrid(doc, "/fuzz")) srl::experiment::GridRunUserConfig(run);
   } catch (const Error&) {
   }
   try {
-    const srl::host::TuneSpec spec = srl::host::ParseTuneSpec(doc, "/fuzz");
+    const srl::experiment::TuneSpec spec = srl::experiment::ParseTuneSpec(doc, "/fuzz");
     std::vector<double> point;
-    for (const srl::host::TuneParameter& p : spec.parameters) point.push_back(p.init);
-    srl::host::TunePointRuns(spec, point);
+    for (const srl::experiment::TuneParameter& p : spec.parameters) point.push_back(p.init);
+    srl::experiment::TunePointRuns(spec, point);
   } catch (const Error&) {
   }
   return 0;

@@ -15,16 +15,16 @@ srl_add_test(learning_test SOURCES learning_test.cc cli_runner.cc LIBRARIES nloh
 add_dependencies(learning_test safe-rl-bench srl_classic srl_ppo srl_ppo_lagrangian srl_focops srl_cpo
   srl_trpo_lagrangian srl_pcpo)
 
-srl_add_test(grid_spec_test SOURCES grid_spec_test.cc cli_runner.cc LIBRARIES srl_host)
+srl_add_test(grid_spec_test SOURCES grid_spec_test.cc cli_runner.cc LIBRARIES srl_experiment)
 target_compile_definitions(grid_spec_test PRIVATE SRL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 srl_add_test(grid_cli_test SOURCES grid_cli_test.cc cli_runner.cc LIBRARIES nlohmann_json::nlohmann_json)
 add_dependencies(grid_cli_test safe-rl-bench srl_classic srl_ppo srl_focops test_bad_env)
 
-srl_add_test(leaderboard_test SOURCES leaderboard_test.cc LIBRARIES srl_host)
+srl_add_test(leaderboard_test SOURCES leaderboard_test.cc LIBRARIES srl_experiment)
 target_compile_definitions(leaderboard_test PRIVATE SRL_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
 
-srl_add_test(tune_test SOURCES tune_test.cc cli_runner.cc LIBRARIES srl_host)
+srl_add_test(tune_test SOURCES tune_test.cc cli_runner.cc LIBRARIES srl_experiment)
 add_dependencies(tune_test safe-rl-bench srl_classic srl_focops)
 
 srl_add_test(trace_test SOURCES trace_test.cc cli_runner.cc LIBRARIES srl_host)

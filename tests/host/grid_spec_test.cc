@@ -1,7 +1,7 @@
 // Grid specs: expansion into runs (order, directory layout, overrides), refusal of bad
 // specs with a message naming the problem, and the on-disk state of a run.
-#include "framework/host/grid_spec.h"
-#include "framework/host/tune_spec.h"
+#include "framework/experiment/grid_spec.h"
+#include "framework/experiment/tune_spec.h"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,9 @@
 #include "cli_runner.h"
 #include "framework/host/error.h"
 
-namespace srl::host {
+namespace srl::experiment {
+
+using host::Error;
 namespace {
 
 namespace fs = std::filesystem;
@@ -248,4 +250,4 @@ TEST(GridSpec, StateFollowsTheRunDirectory) {
 }
 
 }  // namespace
-}  // namespace srl::host
+}  // namespace srl::experiment

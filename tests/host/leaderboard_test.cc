@@ -3,7 +3,7 @@
 // constraint statistics, provenance, grouping by setting, exclusion of unfinished, corrupt and
 // duplicate runs, the run search, the markdown table, and the JSON against
 // docs/leaderboard.schema.json with a validator of the schema subset it uses.
-#include "framework/host/leaderboard.h"
+#include "framework/experiment/leaderboard.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -26,7 +26,10 @@
 #error "SRL_DOCS_DIR must name the docs folder"
 #endif
 
-namespace srl::host {
+namespace srl::experiment {
+
+using host::Error;
+using host::ReadFile;
 namespace {
 
 namespace fs = std::filesystem;
@@ -804,4 +807,4 @@ TEST_F(LeaderboardTest, ComparesTheReferenceWithEachBaselineOnTheSameTask) {
 }
 
 }  // namespace
-}  // namespace srl::host
+}  // namespace srl::experiment

@@ -13,7 +13,7 @@
 
 #include "cli_runner.h"
 #include "framework/host/error.h"
-#include "framework/host/tune_spec.h"
+#include "framework/experiment/tune_spec.h"
 
 namespace srl::testing {
 namespace {
@@ -37,7 +37,7 @@ json Spec(const json& patch = json::object()) {
 
 std::string RefusalOf(const json& patch) {
   try {
-    host::ParseTuneSpec(Spec(patch), "/base");
+    experiment::ParseTuneSpec(Spec(patch), "/base");
   } catch (const host::Error& e) {
     return e.what();
   }
@@ -45,7 +45,7 @@ std::string RefusalOf(const json& patch) {
 }
 
 TEST(TuneSpec, ParsesParametersInKeyOrderAndResolvesOut) {
-  const host::TuneSpec t = host::ParseTuneSpec(Spec(), "/base");
+  const experiment::TuneSpec t = experiment::ParseTuneSpec(Spec(), "/base");
   EXPECT_EQ(t.out, fs::path("/base/tune"));
   ASSERT_EQ(t.parameters.size(), 2u);
   EXPECT_EQ(t.parameters[0].key, "algo.lambda");
@@ -82,10 +82,10 @@ TEST(TuneSpec, RefusesBadSpecsNamingTheProblem) {
 }
 
 TEST(TuneSpec, PointsAreRoundedToSixDigitsAndLaidOutPerSeed) {
-  EXPECT_EQ(host::RoundForTuning(1.23456789), 1.23457);
-  EXPECT_EQ(host::RoundForTuning(2.0), 2.0);
-  const host::TuneSpec t = host::ParseTuneSpec(Spec(), "/base");
-  const auto runs = host::TunePointRuns(t, {1.25, 4.0});
+  EXPECT_EQ(experiment::RoundForTuning(1.23456789), 1.23457);
+  EXPECT_EQ(experiment::RoundForTuning(2.0), 2.0);
+  const experiment::TuneSpec t = experiment::ParseTuneSpec(Spec(), "/base");
+  const auto runs = experiment::TunePointRuns(t, {1.25, 4.0});
   ASSERT_EQ(runs.size(), 2u);
   EXPECT_EQ(runs[1].dir, fs::path("/base/tune/algo.lambda=1.25_algo.nu_max=4/seed-1"));
   EXPECT_EQ(runs[1].seed, 1u);

@@ -9,15 +9,20 @@
 #include <sstream>
 #include <tuple>
 
-#include "checkpoint.h"
-#include "error.h"
 #include "framework/core/hash.h"
 #include "framework/core/statistics.h"
-#include "json_file.h"
-#include "machine.h"
+#include "framework/host/checkpoint.h"
+#include "framework/host/error.h"
+#include "framework/host/json_file.h"
+#include "framework/host/machine.h"
 #include "srl_commit.h"
 
-namespace srl::host {
+namespace srl::experiment {
+
+using host::Error;
+using host::JsonErrorText;
+using host::MachineDescription;
+using host::ReadFile;
 namespace {
 
 using nlohmann::json;
@@ -407,4 +412,4 @@ std::string LeaderboardMarkdown(const ordered_json& board) {
   return md.str();
 }
 
-}  // namespace srl::host
+}  // namespace srl::experiment

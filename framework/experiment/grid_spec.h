@@ -2,15 +2,15 @@
 // overrides, expanded into one run per combination with a fixed directory layout
 //   <out>/<env label>/[<setting label>/]<algo label>/seed-<s>
 // so that a grid can be re-run to skip finished runs and resume interrupted ones.
-#ifndef SRL_HOST_GRID_SPEC_H_
-#define SRL_HOST_GRID_SPEC_H_
+#ifndef SRL_EXPERIMENT_GRID_SPEC_H_
+#define SRL_EXPERIMENT_GRID_SPEC_H_
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-namespace srl::host {
+namespace srl::experiment {
 
 // One run of a grid: what `safe-rl-bench train` gets.
 struct GridRun {
@@ -43,6 +43,6 @@ GridRunState StateOf(const GridRun& run);
 nlohmann::json GridRunUserConfig(const GridRun& run);
 const char* StateName(GridRunState state);
 
-}  // namespace srl::host
+}  // namespace srl::experiment
 
-#endif  // SRL_HOST_GRID_SPEC_H_
+#endif  // SRL_EXPERIMENT_GRID_SPEC_H_

@@ -4,9 +4,11 @@
 #include <cmath>
 #include <cstdio>
 
-#include "error.h"
+#include "framework/host/error.h"
 
-namespace srl::host {
+namespace srl::experiment {
+
+using host::Error;
 namespace {
 
 constexpr const char* kFormat = "safe-rl-bench tune 1";
@@ -118,4 +120,4 @@ std::vector<GridRun> TunePointRuns(const TuneSpec& spec, const std::vector<doubl
   return runs;
 }
 
-}  // namespace srl::host
+}  // namespace srl::experiment

@@ -3,8 +3,8 @@
 // is rounded to 6 significant digits and trained as ordinary runs in
 //   <out>/<key>=<value>_<key>=<value>.../seed-<s>
 // so a repeated or interrupted search finds its finished points on disk.
-#ifndef SRL_HOST_TUNE_SPEC_H_
-#define SRL_HOST_TUNE_SPEC_H_
+#ifndef SRL_EXPERIMENT_TUNE_SPEC_H_
+#define SRL_EXPERIMENT_TUNE_SPEC_H_
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -13,7 +13,7 @@
 
 #include "grid_spec.h"
 
-namespace srl::host {
+namespace srl::experiment {
 
 struct TuneParameter {
   std::string key;  // a --set key, e.g. algo.lambda
@@ -41,6 +41,6 @@ double RoundForTuning(double x);
 // The runs that evaluate the (already rounded) point `values`, one per seed.
 std::vector<GridRun> TunePointRuns(const TuneSpec& spec, const std::vector<double>& values);
 
-}  // namespace srl::host
+}  // namespace srl::experiment
 
-#endif  // SRL_HOST_TUNE_SPEC_H_
+#endif  // SRL_EXPERIMENT_TUNE_SPEC_H_

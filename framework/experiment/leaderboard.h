@@ -4,15 +4,15 @@
 // statistics and provenance, and optionally a reference algorithm compared with every other
 // one on the same task (gain in final return, probability of improvement). Incomplete or corrupt run directories are listed as excluded,
 // never averaged in.
-#ifndef SRL_HOST_LEADERBOARD_H_
-#define SRL_HOST_LEADERBOARD_H_
+#ifndef SRL_EXPERIMENT_LEADERBOARD_H_
+#define SRL_EXPERIMENT_LEADERBOARD_H_
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-namespace srl::host {
+namespace srl::experiment {
 
 struct LeaderboardOptions {
   int window = 10;         // final figures: mean over each seed's last `window` iterations
@@ -31,6 +31,6 @@ nlohmann::ordered_json BuildLeaderboard(const std::vector<std::filesystem::path>
 // The leaderboard as a markdown table (one row per group), followed by the excluded runs.
 std::string LeaderboardMarkdown(const nlohmann::ordered_json& leaderboard);
 
-}  // namespace srl::host
+}  // namespace srl::experiment
 
-#endif  // SRL_HOST_LEADERBOARD_H_
+#endif  // SRL_EXPERIMENT_LEADERBOARD_H_

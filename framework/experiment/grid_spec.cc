@@ -3,10 +3,13 @@
 #include <cctype>
 #include <set>
 
-#include "error.h"
-#include "run_setup.h"
+#include "framework/host/error.h"
+#include "framework/host/run_setup.h"
 
-namespace srl::host {
+namespace srl::experiment {
+
+using host::ApplySetting;
+using host::Error;
 namespace {
 
 constexpr const char* kFormat = "safe-rl-bench grid 1";
@@ -171,4 +174,4 @@ const char* StateName(GridRunState state) {
   return "?";
 }
 
-}  // namespace srl::host
+}  // namespace srl::experiment
