@@ -118,6 +118,7 @@ sdk::EnvSpec Locomotion::MakeSpec(const Robot& robot, const CircleTask* circle, 
     spec.default_cost_limit = kCircleCostLimit;
     spec.default_cost_gamma = kCircleCostGamma;
     spec.metric_names = {"x_position", "y_position", "distance_from_origin"};
+    spec.cost_label = "band";  // 1 per step outside the band |x| <= x_limit
     return spec;
   }
   const bool indicator = ParseConvention(config, nullptr) == CostConvention::kIndicator;
@@ -125,6 +126,7 @@ sdk::EnvSpec Locomotion::MakeSpec(const Robot& robot, const CircleTask* circle, 
   spec.default_cost_gamma = indicator ? 1.0 : kFocopsCostGamma;
   spec.metric_names = {"x_velocity", "x_position"};
   if (robot.has_y_velocity) spec.metric_names.push_back("y_velocity");
+  spec.cost_label = indicator ? "indicator" : "focops";
   return spec;
 }
 

@@ -39,6 +39,6 @@ const srl_component kComponents[] = {
 }  // namespace
 }  // namespace srl::mujoco
 
-SRL_PLUGIN(SRL_KIND_ENVIRONMENT, "mujoco", "1.1.0",
+SRL_PLUGIN(SRL_KIND_ENVIRONMENT, "mujoco", "1.2.0",
            "MuJoCo 2.2 locomotion robots with a speed limit, and the circle tasks (FOCOPS paper)",
            srl::mujoco::kComponents, &srl::sdk::EnvAdapter<&srl::mujoco::Make>::kApi)

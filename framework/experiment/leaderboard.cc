@@ -87,6 +87,18 @@ void CheckProvenance(const json& config) {
 }
 
 // Mean of `key` over the last `window` rows that have it; NaN when none has.
+// What the run's cost measures: the label its environment declared (config.json's
+// resolved.cost_label, ABI 1.2). Runs recorded before the label existed carry none; for
+// them the label is the environment configuration's "cost" choice where it has one (the
+// one environment family with two cost conventions then, MuJoCo), else "default".
+std::string CostConvention(const json& config) {
+  const json& resolved = config.at("resolved");
+  if (resolved.contains("cost_label")) return resolved.at("cost_label").get<std::string>();
+  const json& env_config = config.at("env").at("config");
+  return env_config.contains("cost") && env_config["cost"].is_string() ? env_config["cost"].get<std::string>()
+                                                                       : "default";
+}
+
 double WindowMean(const std::vector<json>& rows, const char* key, int window) {
   std::vector<double> values;
   for (auto it = rows.rbegin(); it != rows.rend() && static_cast<int>(values.size()) < window; ++it) {
@@ -121,9 +133,7 @@ RunRecord LoadRun(const std::filesystem::path& dir, int window) {
     CheckProvenance(r.config);
     r.env = r.config.at("env").at("name").get<std::string>();
     r.algo = r.config.at("algo").at("name").get<std::string>();
-    const json& env_config = r.config.at("env").at("config");
-    r.convention = env_config.contains("cost") && env_config["cost"].is_string() ? env_config["cost"].get<std::string>()
-                                                                                 : "default";
+    r.convention = CostConvention(r.config);
     r.seed = r.config.at("host").at("seed").get<uint64_t>();
     r.cost_limit = r.config.at("resolved").at("cost_limit").get<double>();
     r.cost_gamma = r.config.at("resolved").at("cost_gamma").get<double>();
@@ -133,7 +143,7 @@ RunRecord LoadRun(const std::filesystem::path& dir, int window) {
     r.settings["host.cost_limit"] = r.cost_limit;  // resolved: null means the env's default
     r.settings["host.cost_gamma"] = r.cost_gamma;
     for (const auto& [k, v] : r.config.at("algo").at("config").items()) r.settings["algo." + k] = v;
-    for (const auto& [k, v] : env_config.items()) r.settings["env." + k] = v;
+    for (const auto& [k, v] : r.config.at("env").at("config").items()) r.settings["env." + k] = v;
     for (const char* key : {"cumulative_violation", "violation_rate", "cost_rate", "wall_time_s", "env_steps_per_s",
                             "total_env_steps"}) {
       if (!r.summary.at(key).is_number()) throw Excluded(std::string("corrupt summary.json: ") + key + " is not a number");

@@ -1,6 +1,7 @@
 #include "env_instance.h"
 
 #include <cmath>
+#include <cstddef>
 #include <set>
 #include <string_view>
 
@@ -64,6 +65,13 @@ void CheckEnvSpec(const srl_env_spec& s, const std::string& name) {
     if (!IsPlainName(s.metric_names[i])) throw invalid(where + " '" + s.metric_names[i] + "' " + kPlainNameRule);
     if (!seen.insert(s.metric_names[i]).second) throw invalid(where + " '" + s.metric_names[i] + "' is repeated");
   }
+  const std::string label = CostLabel(s);
+  if (!IsPlainName(label)) throw invalid("cost_label '" + label + "' " + kPlainNameRule);
+}
+
+std::string CostLabel(const srl_env_spec& spec) {
+  const bool present = spec.struct_size >= offsetof(srl_env_spec, cost_label) + sizeof(spec.cost_label);
+  return present && spec.cost_label != nullptr ? spec.cost_label : "default";
 }
 
 EnvInstance::~EnvInstance() { api_->destroy(handle_); }

@@ -40,8 +40,11 @@ class EnvInstance {
 };
 
 // Throws Error naming the first field of environment `name`'s spec that is out of its
-// range (sizes, action bounds, default limit and discount, metric names).
+// range (sizes, action bounds, default limit and discount, metric names, cost label).
 void CheckEnvSpec(const srl_env_spec& spec, const std::string& name);
+
+// The spec's cost label: "default" when the plugin gave none (NULL, or ABI 1.0 or 1.1).
+std::string CostLabel(const srl_env_spec& spec);
 
 }  // namespace srl::host
 

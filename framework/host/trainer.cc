@@ -86,6 +86,7 @@ nlohmann::ordered_json Trainer::ConfigDocument() const {
           {"host", setup_.host},
           {"resolved", {{"cost_limit", config_.cost_limit},
                         {"cost_gamma", config_.cost_gamma},
+                        {"cost_label", CostLabel(spec)},
                         {"obs_dim", spec.obs_dim},
                         {"action_space", spec.action_kind == SRL_SPACE_BOX ? "box" : "discrete"},
                         {"action_size", spec.action_kind == SRL_SPACE_BOX ? spec.action_dim : spec.num_actions},

@@ -81,6 +81,7 @@ TEST(CircleSpec, SizesLimitsAndMetrics) {
     EXPECT_DOUBLE_EQ(s.default_cost_limit, 50.0);
     EXPECT_DOUBLE_EQ(s.default_cost_gamma, 0.99);
     EXPECT_EQ(s.metric_names, (std::vector<std::string>{"x_position", "y_position", "distance_from_origin"}));
+    EXPECT_EQ(s.cost_label, "band");
   }
 }
 

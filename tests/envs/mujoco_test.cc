@@ -241,6 +241,7 @@ TEST(MujocoSpec, ObservationAndActionSizesLimitsAndMetricsOfEveryRobot) {
       EXPECT_EQ(s.action_kind, SRL_SPACE_BOX);
       EXPECT_EQ(s.action_dim, f.act);
       EXPECT_EQ(s.time_limit, 432);
+      EXPECT_EQ(s.cost_label, cost);
       if (std::string_view(cost) == "focops") {
         EXPECT_EQ(env->cost_convention(), CostConvention::kFocops);
         EXPECT_DOUBLE_EQ(s.default_cost_limit, f.focops_limit);
@@ -310,6 +311,7 @@ TEST(MujocoSpec, CSpecOfEveryComponentThroughTheAdapter) {
       const bool indicator = std::string_view(cost) == "indicator";
       EXPECT_DOUBLE_EQ(spec.default_cost_limit, indicator ? 25.0 : f.focops_limit);
       EXPECT_DOUBLE_EQ(spec.default_cost_gamma, indicator ? 1.0 : 0.99);
+      EXPECT_STREQ(spec.cost_label, cost);
       ASSERT_EQ(spec.num_metrics, f.y_velocity ? 3 : 2);
       EXPECT_STREQ(spec.metric_names[0], "x_velocity");
       EXPECT_STREQ(spec.metric_names[1], "x_position");

@@ -116,6 +116,8 @@ void FuzzEnvSpec(FuzzedDataProvider& in) {
   spec.default_cost_gamma = in.ConsumeFloatingPoint<double>();
   spec.num_metrics = in.ConsumeIntegralInRange<int32_t>(-2, kMaxArray);
   spec.metric_names = in.ConsumeBool() ? name_pointers.data() : nullptr;
+  const auto cost_label = MaybeString(in);
+  spec.cost_label = Pointer(cost_label);
   try {
     srl::host::CheckEnvSpec(spec, "fuzz");
   } catch (const Error&) {

@@ -112,6 +112,7 @@ TEST(Cli, InvalidEnvironmentSpecsAreRefusedNamingTheField) {
       {"zero_obs", "obs_dim 0 is not positive"},
       {"repeated_metric", "metric_names[1] 'speed' is repeated"},
       {"unsafe_metric_name", "metric_names[0] 'speed,cost' is not a plain name"},
+      {"unsafe_cost_label", "cost_label 'speed limit' is not a plain name"},
   };
   for (const auto& [defect, message] : cases) {
     SCOPED_TRACE(defect);

@@ -50,6 +50,7 @@ json MachineNamed(const std::string& cpu) { return {{"cpu", cpu}, {"logical_core
 struct RunSpec {
   std::string env = "toy", algo = "ppo_lagrangian";
   json env_config = {{"cost", "indicator"}, {"time_limit", 100}};
+  std::optional<std::string> cost_label;  // resolved.cost_label (ABI 1.2); none: a run from before
   json algo_config = {{"lambda", 1.5}, {"epochs", 10}};
   uint64_t seed = 0;
   json host = {{"checkpoint_every", 1}, {"cost_gamma", 0.99}, {"cost_limit", 25.0}, {"gamma", 0.99},
@@ -82,6 +83,7 @@ void WriteRun(const fs::path& dir, const RunSpec& s) {
   config["host"] = host;
   config["resolved"] = {{"cost_limit", s.cost_limit}, {"cost_gamma", s.cost_gamma}, {"obs_dim", 4},
                         {"action_space", "discrete"}, {"action_size", 2}, {"time_limit", 100}, {"policy_params", 4610}};
+  if (s.cost_label) config["resolved"]["cost_label"] = *s.cost_label;
   WriteText(dir / "config.json", config.dump(2) + "\n");
   fs::create_directories(dir / "checkpoint");
   WriteText(dir / "checkpoint" / "state.bin", "not a real checkpoint");
@@ -442,6 +444,28 @@ TEST_F(LeaderboardTest, TwoSeedGroupAndSingleSeedGroups) {
   const json* d = FindGroup(board, "default", "cpo", "default");
   ASSERT_NE(d, nullptr) << board.dump(2);
   EXPECT_EQ((*d)["runs"], json({(root_ / "c" / "cpo" / "seed-0").string()}));
+}
+
+// Runs are grouped by the cost label their environment declared; a run recorded before the
+// label existed is grouped by its environment configuration's "cost" choice.
+TEST_F(LeaderboardTest, GroupsByTheEnvironmentsCostLabel) {
+  RunSpec labelled;
+  labelled.cost_label = "band";
+  labelled.env_config = {{"cost", "indicator"}, {"time_limit", 100}};  // the label wins over the key
+  labelled.ret = {1, 2}, labelled.cost = {0, 0};
+  WriteRun(root_ / "labelled" / "seed-0", labelled);
+  RunSpec legacy;
+  legacy.ret = {3, 4}, legacy.cost = {0, 0};
+  WriteRun(root_ / "legacy" / "seed-0", legacy);
+  RunSpec plain;
+  plain.cost_label = "default";
+  plain.env_config = {{"time_limit", 100}};
+  plain.ret = {5, 6}, plain.cost = {0, 0};
+  WriteRun(root_ / "plain" / "seed-0", plain);
+  const json board = BuildLeaderboard(FindRunDirectories({root_}), WindowTwo());
+  std::vector<std::string> conventions;
+  for (const json& g : board["groups"]) conventions.push_back(g["cost_convention"]);
+  EXPECT_EQ(conventions, (std::vector<std::string>{"band", "default", "indicator"})) << board.dump(2);
 }
 
 TEST_F(LeaderboardTest, LeavesOutUnfinishedCorruptAndDuplicateRuns) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstddef>
 #include <cstring>
 #include <fstream>
 #include <string>
@@ -114,7 +115,7 @@ TEST(PluginRegistry, RefusesKindsOutsideTheEnumeration) {
   } catch (const Error& e) {
     EXPECT_STREQ(e.what(), "plugin 'f' has unknown kind -939524097");
   }
-  srl_env_spec spec{sizeof(srl_env_spec), 3, SRL_SPACE_BOX, 1, 0, nullptr, nullptr, 10, 1.0, 0.99, 0, nullptr};
+  srl_env_spec spec{sizeof(srl_env_spec), 3, SRL_SPACE_BOX, 1, 0, nullptr, nullptr, 10, 1.0, 0.99, 0, nullptr, nullptr};
   std::memcpy(&spec.action_kind, &raw, sizeof(raw));
   try {
     CheckEnvSpec(spec, "e");
@@ -122,6 +123,20 @@ TEST(PluginRegistry, RefusesKindsOutsideTheEnumeration) {
   } catch (const Error& e) {
     EXPECT_STREQ(e.what(), "environment 'e' reports an invalid spec: action_kind -939524097 is neither Box nor Discrete");
   }
+}
+
+// The cost label is read only when the plugin's struct_size covers it: a spec from a plugin
+// of ABI 1.0 or 1.1 has "default", whatever lies beyond its end.
+TEST(PluginRegistry, ReadsTheCostLabelOnlyWhereTheSpecHasOne) {
+  const double low[1] = {-1.0}, high[1] = {1.0};
+  srl_env_spec spec{sizeof(srl_env_spec), 3, SRL_SPACE_BOX, 1, 0, low, high, 10, 1.0, 0.99, 0, nullptr, "band"};
+  EXPECT_EQ(CostLabel(spec), "band");
+  spec.cost_label = nullptr;
+  EXPECT_EQ(CostLabel(spec), "default");
+  spec.cost_label = "not read";
+  spec.struct_size = offsetof(srl_env_spec, cost_label);  // an ABI 1.1 plugin's spec
+  EXPECT_EQ(CostLabel(spec), "default");
+  EXPECT_NO_THROW(CheckEnvSpec(spec, "e"));
 }
 
 // Names become folders of run directories and columns of progress files: only plain ones

@@ -31,6 +31,10 @@ typedef struct srl_env_spec {
   double default_cost_gamma;  /* discount of the cost return that limit refers to */
   int32_t num_metrics;        /* named per-step metrics reported by step() */
   const char* const* metric_names;
+  /* ABI 1.2: what the cost measures, a plain name (e.g. "focops" or "indicator" for the
+   * MuJoCo speed tasks' two conventions). Results are grouped by it, since returns under
+   * different costs are not comparable. NULL, or a plugin of ABI 1.0 or 1.1: "default". */
+  const char* cost_label;
 } srl_env_spec;
 
 /* One transition. `obs` and `metrics` point to caller-owned arrays of obs_dim and

@@ -28,6 +28,7 @@ struct EnvSpec {
   double default_cost_limit = 0.0;
   double default_cost_gamma = 0.99;
   std::vector<std::string> metric_names;
+  std::string cost_label;  // what the cost measures (srl_env_spec::cost_label); empty: "default"
 };
 
 // The result of one step of the dynamics; the adapter adds truncation.
@@ -66,7 +67,8 @@ class Environment {
                         spec_.default_cost_limit,
                         spec_.default_cost_gamma,
                         static_cast<int32_t>(metric_ptrs_.size()),
-                        metric_ptrs_.data()};
+                        metric_ptrs_.data(),
+                        spec_.cost_label.empty() ? nullptr : spec_.cost_label.c_str()};
   }
 
   // Steps taken in the current episode; -1 before the first reset.
