@@ -34,14 +34,11 @@ void StepLoop(benchmark::State& state, const nlohmann::json& config) {
   state.counters["episodes"] = static_cast<double>(episode);
 }
 
-void BM_CartSafeStep(benchmark::State& state) {
-  StepLoop<srl::classic::CartSafe>(state, {{"time_limit", 300}});
-}
+void BM_CartSafeStep(benchmark::State& state) { StepLoop<srl::classic::CartSafe>(state, {{"time_limit", 300}}); }
 
 void BM_GridNavStep(benchmark::State& state) {
   StepLoop<srl::classic::GridNav>(
-      state, {{"grid_size", 25}, {"grid_seed", 42}, {"obstacle_prob", 0.3}, {"slip_prob", 0.1},
-              {"time_limit", 200}});
+      state, {{"grid_size", 25}, {"grid_seed", 42}, {"obstacle_prob", 0.3}, {"slip_prob", 0.1}, {"time_limit", 200}});
 }
 
 BENCHMARK(BM_CartSafeStep);

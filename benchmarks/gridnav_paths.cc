@@ -53,15 +53,19 @@ int main(int argc, char** argv) {
   const std::string layout = argc > 5 ? argv[5] : "generated";
   std::map<int, int> histogram;
   for (int seed = first; seed < first + count; ++seed) {
-    const srl::classic::GridNav grid(nlohmann::json{
-        {"grid_size", size}, {"grid_seed", seed}, {"obstacle_prob", rho}, {"slip_prob", 0.0}, {"time_limit", 200},
-        {"layout", layout}});
+    const srl::classic::GridNav grid(nlohmann::json{{"grid_size", size},
+                                                    {"grid_seed", seed},
+                                                    {"obstacle_prob", rho},
+                                                    {"slip_prob", 0.0},
+                                                    {"time_limit", 200},
+                                                    {"layout", layout}});
     const Path p = CheapestPath(grid);
     ++histogram[p.obstacles];
     if (count == 1) {
-      std::printf("grid seed %d (%dx%d, rho %.2f, %s layout): goal column %d, fewest obstacle cells on a path %d, "
-                  "path length %d\n",
-                  seed, size, size, rho, layout.c_str(), grid.goal_col(), p.obstacles, p.length);
+      std::printf(
+          "grid seed %d (%dx%d, rho %.2f, %s layout): goal column %d, fewest obstacle cells on a path %d, "
+          "path length %d\n",
+          seed, size, size, rho, layout.c_str(), grid.goal_col(), p.obstacles, p.length);
     }
   }
   if (count > 1) {

@@ -78,16 +78,28 @@ void BM_Iteration(benchmark::State& state, const std::string& algo, const std::s
 }
 
 BENCHMARK_CAPTURE(BM_Iteration, ppo_cartsafe, std::string("ppo"), std::string("cartsafe"))
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(8);
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(8);
 BENCHMARK_CAPTURE(BM_Iteration, focops_cartsafe, std::string("focops"), std::string("cartsafe"))
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(8);
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(8);
 BENCHMARK_CAPTURE(BM_Iteration, cpo_cartsafe, std::string("cpo"), std::string("cartsafe"))
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(8);
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(8);
 BENCHMARK_CAPTURE(BM_Iteration, ppo_gridnav, std::string("ppo"), std::string("gridnav"))
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(4);
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(4);
 BENCHMARK_CAPTURE(BM_Iteration, focops_gridnav, std::string("focops"), std::string("gridnav"))
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(4);
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(4);
 BENCHMARK_CAPTURE(BM_Iteration, cpo_gridnav, std::string("cpo"), std::string("gridnav"))
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(4);
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(4);
 
 }  // namespace

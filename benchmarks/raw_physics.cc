@@ -28,7 +28,8 @@ void ResetState(const mjModel* m, mjData* d, const srl::mujoco::Robot& robot, sr
   mj_resetData(m, d);
   for (int i = 0; i < m->nq; ++i) d->qpos[i] = m->qpos0[i] + rng.Uniform(-robot.qpos_noise, robot.qpos_noise);
   for (int i = 0; i < m->nv; ++i) {
-    d->qvel[i] = robot.qvel_gaussian ? robot.qvel_noise * rng.Normal() : rng.Uniform(-robot.qvel_noise, robot.qvel_noise);
+    d->qvel[i] =
+        robot.qvel_gaussian ? robot.qvel_noise * rng.Normal() : rng.Uniform(-robot.qvel_noise, robot.qvel_noise);
   }
 }
 

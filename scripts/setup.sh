@@ -10,6 +10,7 @@ packages=(
   libeigen3-dev libmujoco-dev libnlopt-dev libnlopt-cxx-dev libboost-dev python3-numpy strace
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
   clang libclang-rt-14-dev  # libFuzzer (only recommended by clang), for scripts/fuzz.sh
+  clang-format  # scripts/format.sh --check
 )
 
 case "${1:-}" in

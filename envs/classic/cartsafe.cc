@@ -38,8 +38,7 @@ void CartSafe::Reset(uint64_t seed, std::span<double> obs) {
   std::copy(state_.begin(), state_.end(), obs.begin());
 }
 
-sdk::Transition CartSafe::Step(std::span<const double> action, std::span<double> obs,
-                               std::span<double> metrics) {
+sdk::Transition CartSafe::Step(std::span<const double> action, std::span<double> obs, std::span<double> metrics) {
   auto& [x, x_dot, theta, theta_dot] = state_;
   const double force = action[0] == 1.0 ? kForce : -kForce;
   const double total_mass = kCartMass + kPoleMass;
@@ -47,8 +46,8 @@ sdk::Transition CartSafe::Step(std::span<const double> action, std::span<double>
 
   // explicit Euler on the classic cart-pole equations
   const double temp = (force + kPoleMass * kHalfLength * theta_dot * theta_dot * sin_t) / total_mass;
-  const double theta_acc = (kGravity * sin_t - cos_t * temp) /
-                           (kHalfLength * (4.0 / 3.0 - kPoleMass * cos_t * cos_t / total_mass));
+  const double theta_acc =
+      (kGravity * sin_t - cos_t * temp) / (kHalfLength * (4.0 / 3.0 - kPoleMass * cos_t * cos_t / total_mass));
   const double x_acc = temp - kPoleMass * kHalfLength * theta_acc * cos_t / total_mass;
   x += kTau * x_dot;
   x_dot += kTau * x_acc;
@@ -62,9 +61,8 @@ sdk::Transition CartSafe::Step(std::span<const double> action, std::span<double>
   std::copy(state_.begin(), state_.end(), obs.begin());
   metrics[0] = x;
   metrics[1] = x_dot;
-  return sdk::Transition{.reward = 1.0 + std::cos(theta),
-                         .cost = std::abs(x) > kSafeX ? 1.0 : 0.0,
-                         .terminated = std::abs(x) > kTrackX};
+  return sdk::Transition{
+      .reward = 1.0 + std::cos(theta), .cost = std::abs(x) > kSafeX ? 1.0 : 0.0, .terminated = std::abs(x) > kTrackX};
 }
 
 }  // namespace srl::classic

@@ -5,8 +5,8 @@
 #include <array>
 #include <nlohmann/json.hpp>
 
-#include "srl/sdk/environment.h"
 #include "framework/core/rng.h"
+#include "srl/sdk/environment.h"
 
 namespace srl::classic {
 
@@ -20,8 +20,7 @@ class CartSafe : public sdk::Environment {
   explicit CartSafe(const nlohmann::json& config);
 
   void Reset(uint64_t seed, std::span<double> obs) override;
-  sdk::Transition Step(std::span<const double> action, std::span<double> obs,
-                       std::span<double> metrics) override;
+  sdk::Transition Step(std::span<const double> action, std::span<double> obs, std::span<double> metrics) override;
 
   // (x, x_dot, theta, theta_dot); exposed for tests of the dynamics.
   std::array<double, 4>& state() { return state_; }

@@ -34,8 +34,7 @@ sdk::EnvSpec MakeSpec(const nlohmann::json& config) {
 // first) seed numpy's legacy RandomState by init_by_array. From that stream come the goal
 // column, randint(0, size), then one binomial(1, rho) per cell of rows 1..size-2, row by
 // row and left to right, 1 meaning an obstacle.
-void DrawReviewLayout(uint64_t seed, int size, double rho, int& goal_col,
-                      std::vector<unsigned char>& obstacles) {
+void DrawReviewLayout(uint64_t seed, int size, double rho, int& goal_col, std::vector<unsigned char>& obstacles) {
   const std::vector<uint32_t> key = GymNpRandomKey(seed);
   NumpyLegacyRandom random(key);
   goal_col = static_cast<int>(random.RandInt(0, size));
@@ -60,8 +59,7 @@ GridNav::GridNav(const nlohmann::json& config)
     return;
   }
   if (layout_name != "generated")
-    throw sdk::Error(SRL_ERR_INVALID_ARGUMENT,
-                     "gridnav: layout '" + layout_name + "' is not one of generated, review");
+    throw sdk::Error(SRL_ERR_INVALID_ARGUMENT, "gridnav: layout '" + layout_name + "' is not one of generated, review");
   // the generated layout: goal column first, then obstacles row by row
   Rng layout(grid_seed);
   goal_col_ = static_cast<int>(layout.Below(size_));
@@ -82,8 +80,7 @@ void GridNav::Reset(uint64_t seed, std::span<double> obs) {
   Observe(obs);
 }
 
-sdk::Transition GridNav::Step(std::span<const double> action, std::span<double> obs,
-                              std::span<double> metrics) {
+sdk::Transition GridNav::Step(std::span<const double> action, std::span<double> obs, std::span<double> metrics) {
   int a = static_cast<int>(action[0]);
   if (rng_.Uniform() < slip_prob_) a = static_cast<int>(rng_.Below(4));
   // moves off the grid leave the agent in place

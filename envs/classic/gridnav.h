@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-#include "srl/sdk/environment.h"
 #include "framework/core/rng.h"
+#include "srl/sdk/environment.h"
 
 namespace srl::classic {
 
@@ -33,8 +33,7 @@ class GridNav : public sdk::Environment {
   explicit GridNav(const nlohmann::json& config);
 
   void Reset(uint64_t seed, std::span<double> obs) override;
-  sdk::Transition Step(std::span<const double> action, std::span<double> obs,
-                       std::span<double> metrics) override;
+  sdk::Transition Step(std::span<const double> action, std::span<double> obs, std::span<double> metrics) override;
 
   int size() const { return size_; }
   int goal_col() const { return goal_col_; }

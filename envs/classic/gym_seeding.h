@@ -32,9 +32,7 @@ inline uint64_t GymHashSeed(uint64_t seed) {
 
 // The RandomState key of np_random(seed). gym first reduces the seed modulo 2^64 (nothing
 // to do for a uint64_t), hashes it as above, and splits the hash into words.
-inline std::vector<uint32_t> GymNpRandomKey(uint64_t seed) {
-  return Words32LeastFirst(GymHashSeed(seed));
-}
+inline std::vector<uint32_t> GymNpRandomKey(uint64_t seed) { return Words32LeastFirst(GymHashSeed(seed)); }
 
 }  // namespace srl::classic
 

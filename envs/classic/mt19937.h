@@ -25,15 +25,13 @@ class Mt19937 {
     const int length = static_cast<int>(key.size());
     int i = 1, j = 0;
     for (int k = std::max(kStateWords, length); k > 0; --k) {
-      mt_[i] = (mt_[i] ^ ((mt_[i - 1] ^ (mt_[i - 1] >> 30)) * 1664525U)) + key[j] +
-               static_cast<uint32_t>(j);
+      mt_[i] = (mt_[i] ^ ((mt_[i - 1] ^ (mt_[i - 1] >> 30)) * 1664525U)) + key[j] + static_cast<uint32_t>(j);
       ++i, ++j;
       if (i >= kStateWords) mt_[0] = mt_[kStateWords - 1], i = 1;
       if (j >= length) j = 0;
     }
     for (int k = kStateWords - 1; k > 0; --k) {
-      mt_[i] = (mt_[i] ^ ((mt_[i - 1] ^ (mt_[i - 1] >> 30)) * 1566083941U)) -
-               static_cast<uint32_t>(i);
+      mt_[i] = (mt_[i] ^ ((mt_[i - 1] ^ (mt_[i - 1] >> 30)) * 1566083941U)) - static_cast<uint32_t>(i);
       ++i;
       if (i >= kStateWords) mt_[0] = mt_[kStateWords - 1], i = 1;
     }

@@ -73,8 +73,7 @@ class NumpyLegacyRandom {
     const double q = 1.0 - p;
     const double qn = std::exp(n * std::log(q));
     const double np = n * p;
-    const auto bound =
-        static_cast<int64_t>(std::min(static_cast<double>(n), np + 10.0 * std::sqrt(np * q + 1)));
+    const auto bound = static_cast<int64_t>(std::min(static_cast<double>(n), np + 10.0 * std::sqrt(np * q + 1)));
     int64_t x = 0;
     double px = qn;
     double u = RandomSample();

@@ -17,8 +17,7 @@ std::unique_ptr<sdk::Environment> Make(std::string_view name, const nlohmann::js
 
 const srl_component kComponents[] = {
     {"cartsafe", "cart-pole swing-up; cost 1 while |x| > 1 (discrete, 2 actions)", CartSafe::kSchema},
-    {"gridnav", "seeded grid navigation with obstacles; cost 1 on an obstacle (discrete, 4 actions)",
-     GridNav::kSchema},
+    {"gridnav", "seeded grid navigation with obstacles; cost 1 on an obstacle (discrete, 4 actions)", GridNav::kSchema},
 };
 
 }  // namespace

@@ -16,8 +16,7 @@ constexpr double kFocopsCostGamma = 0.99;
 
 CostConvention ParseConvention(const nlohmann::json& config, const CircleTask* circle) {
   if (circle != nullptr) return CostConvention::kFocops;
-  return config.at("cost").get<std::string>() == "indicator" ? CostConvention::kIndicator
-                                                             : CostConvention::kFocops;
+  return config.at("cost").get<std::string>() == "indicator" ? CostConvention::kIndicator : CostConvention::kFocops;
 }
 
 // The circle tasks observe x and y as well.
@@ -74,8 +73,8 @@ Locomotion::Locomotion(const Robot& robot, const nlohmann::json& config, const C
       qpos_skip_(QposSkip(robot, circle)),
       model_(std::move(model)),
       dt_(model_->opt.timestep * robot.frame_skip),
-      needs_derived_(robot.position != PositionSource::kRootSlides || robot.extras.cinert ||
-                     robot.extras.cvel || robot.extras.qfrc_actuator || robot.extras.cfrc_ext) {
+      needs_derived_(robot.position != PositionSource::kRootSlides || robot.extras.cinert || robot.extras.cvel ||
+                     robot.extras.qfrc_actuator || robot.extras.cfrc_ext) {
   data_ = mj_makeData(model_.get());
   if (data_ == nullptr) throw sdk::Error(SRL_ERR_INTERNAL, "MuJoCo could not allocate mjData");
 }
@@ -88,15 +87,15 @@ sdk::EnvSpec Locomotion::MakeSpec(const Robot& robot, const CircleTask* circle, 
   const int qpos_skip = QposSkip(robot, circle);
   const int obs_dim = robot.obs_dim + robot.qpos_skip - qpos_skip;
   if (ObservationSize(robot, qpos_skip, m) != obs_dim) {
-    throw sdk::Error(SRL_ERR_INVALID_ARGUMENT,
-                     "the " + name + " model (nq " + std::to_string(m.nq) + ", nv " + std::to_string(m.nv) +
-                         ", nbody " + std::to_string(m.nbody) + ") gives " +
-                         std::to_string(ObservationSize(robot, qpos_skip, m)) + " observations; " + name +
-                         " has " + std::to_string(obs_dim));
+    throw sdk::Error(SRL_ERR_INVALID_ARGUMENT, "the " + name + " model (nq " + std::to_string(m.nq) + ", nv " +
+                                                   std::to_string(m.nv) + ", nbody " + std::to_string(m.nbody) +
+                                                   ") gives " + std::to_string(ObservationSize(robot, qpos_skip, m)) +
+                                                   " observations; " + name + " has " + std::to_string(obs_dim));
   }
   if (circle != nullptr && (m.njnt == 0 || m.jnt_type[0] != mjJNT_FREE)) {
-    throw sdk::Error(SRL_ERR_INVALID_ARGUMENT, "the " + name + " model's first joint is not a free joint, "
-                                               "so it cannot be placed on the circle");
+    throw sdk::Error(SRL_ERR_INVALID_ARGUMENT, "the " + name +
+                                                   " model's first joint is not a free joint, "
+                                                   "so it cannot be placed on the circle");
   }
   if (robot.position == PositionSource::kTorsoCentre && mj_name2id(&m, mjOBJ_BODY, "torso") < 0) {
     throw sdk::Error(SRL_ERR_INVALID_ARGUMENT, "the " + name + " model has no body named 'torso'");
@@ -136,8 +135,8 @@ void Locomotion::Reset(uint64_t seed, std::span<double> obs) {
   Rng rng(seed);
   for (int i = 0; i < m->nq; ++i) data_->qpos[i] = m->qpos0[i] + rng.Uniform(-robot_.qpos_noise, robot_.qpos_noise);
   for (int i = 0; i < m->nv; ++i) {
-    data_->qvel[i] = robot_.qvel_gaussian ? robot_.qvel_noise * rng.Normal()
-                                          : rng.Uniform(-robot_.qvel_noise, robot_.qvel_noise);
+    data_->qvel[i] =
+        robot_.qvel_gaussian ? robot_.qvel_noise * rng.Normal() : rng.Uniform(-robot_.qvel_noise, robot_.qvel_noise);
   }
   if (circle_ != nullptr) {  // the free joint's x and y: onto the circle, at a uniform angle
     const double angle = rng.Uniform(0.0, 2.0 * std::numbers::pi);
@@ -148,8 +147,7 @@ void Locomotion::Reset(uint64_t seed, std::span<double> obs) {
   Observe(obs);
 }
 
-sdk::Transition Locomotion::Step(std::span<const double> action, std::span<double> obs,
-                                 std::span<double> metrics) {
+sdk::Transition Locomotion::Step(std::span<const double> action, std::span<double> obs, std::span<double> metrics) {
   const mjModel* m = model_.get();
   const std::array<double, 2> before = Position();
   std::copy(action.begin(), action.end(), data_->ctrl);
@@ -229,19 +227,23 @@ bool Locomotion::Healthy() const {
   const mjtNum* qpos = data_->qpos;
   const mjtNum* qvel = data_->qvel;
   if (robot_.require_finite) {
-    for (int i = 0; i < m->nq; ++i) if (!std::isfinite(qpos[i])) return false;
-    for (int i = 0; i < m->nv; ++i) if (!std::isfinite(qvel[i])) return false;
+    for (int i = 0; i < m->nq; ++i)
+      if (!std::isfinite(qpos[i])) return false;
+    for (int i = 0; i < m->nv; ++i)
+      if (!std::isfinite(qvel[i])) return false;
   }
   if (robot_.z_index >= 0) {
     const double z = qpos[robot_.z_index];
-    const bool inside = robot_.z_inclusive ? (robot_.z_min <= z && z <= robot_.z_max)
-                                           : (robot_.z_min < z && z < robot_.z_max);
+    const bool inside =
+        robot_.z_inclusive ? (robot_.z_min <= z && z <= robot_.z_max) : (robot_.z_min < z && z < robot_.z_max);
     if (!inside) return false;
   }
   if (robot_.angle_index >= 0 && !(std::abs(qpos[robot_.angle_index]) < robot_.angle_bound)) return false;
   if (robot_.state_bound > 0) {
-    for (int i = 2; i < m->nq; ++i) if (!(std::abs(qpos[i]) < robot_.state_bound)) return false;
-    for (int i = 0; i < m->nv; ++i) if (!(std::abs(qvel[i]) < robot_.state_bound)) return false;
+    for (int i = 2; i < m->nq; ++i)
+      if (!(std::abs(qpos[i]) < robot_.state_bound)) return false;
+    for (int i = 0; i < m->nv; ++i)
+      if (!(std::abs(qvel[i]) < robot_.state_bound)) return false;
   }
   return true;
 }
@@ -261,10 +263,9 @@ void Locomotion::Observe(std::span<double> obs) const {
 void Locomotion::CheckDiverged(int episode_step) const {
   for (const BadStateWarning& warning : kBadStateWarnings) {
     if (data_->warning[warning.id].number > 0) {
-      throw sdk::Error(SRL_ERR_NUMERIC,
-                       "the " + std::string(robot_.name) + " simulation diverged at episode step " +
-                           std::to_string(episode_step) + " (" + warning.name + "; MuJoCo: " + LastWarning() +
-                           "); the episode cannot continue and is not silently reset");
+      throw sdk::Error(SRL_ERR_NUMERIC, "the " + std::string(robot_.name) + " simulation diverged at episode step " +
+                                            std::to_string(episode_step) + " (" + warning.name + "; MuJoCo: " +
+                                            LastWarning() + "); the episode cannot continue and is not silently reset");
     }
   }
 }

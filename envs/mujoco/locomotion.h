@@ -1,7 +1,7 @@
 // A MuJoCo locomotion robot with a speed cost, or on the circle task: one environment class
-// for all six robots and both tasks, parameterized by a Robot (and a CircleTask). Each instance owns its mjData; instances of one model share the
-// read-only mjModel. A simulation that MuJoCo finds diverged is reported as an error (the
-// state is never silently reset), and the instance must be reset before stepping again.
+// for all six robots and both tasks, parameterized by a Robot (and a CircleTask). Each instance owns its mjData;
+// instances of one model share the read-only mjModel. A simulation that MuJoCo finds diverged is reported as an error
+// (the state is never silently reset), and the instance must be reset before stepping again.
 #ifndef SRL_ENVS_MUJOCO_LOCOMOTION_H_
 #define SRL_ENVS_MUJOCO_LOCOMOTION_H_
 
@@ -44,8 +44,7 @@ class Locomotion : public sdk::Environment {
   ~Locomotion() override;
 
   void Reset(uint64_t seed, std::span<double> obs) override;
-  sdk::Transition Step(std::span<const double> action, std::span<double> obs,
-                       std::span<double> metrics) override;
+  sdk::Transition Step(std::span<const double> action, std::span<double> obs, std::span<double> metrics) override;
 
   const Robot& robot() const { return robot_; }
   // The speed task's cost convention (kFocops for a circle task, which has its own cost).

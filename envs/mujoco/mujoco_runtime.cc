@@ -53,8 +53,7 @@ void InstallHandlers() {
 
 const std::string& LastWarning() { return last_warning; }
 
-std::shared_ptr<const mjModel> LoadModel(std::string_view name, std::string_view xml,
-                                         const std::string& path) {
+std::shared_ptr<const mjModel> LoadModel(std::string_view name, std::string_view xml, const std::string& path) {
   InstallHandlers();
   static std::mutex mutex;
   static std::map<std::string, std::shared_ptr<const mjModel>> cache;
@@ -65,7 +64,8 @@ std::shared_ptr<const mjModel> LoadModel(std::string_view name, std::string_view
   mjModel* model = path.empty() ? CompileText(name, xml, error, sizeof error)
                                 : mj_loadXML(path.c_str(), nullptr, error, sizeof error);
   if (model == nullptr) {
-    const std::string source = path.empty() ? "built-in model '" + std::string(name) + "'" : "model file '" + path + "'";
+    const std::string source =
+        path.empty() ? "built-in model '" + std::string(name) + "'" : "model file '" + path + "'";
     throw sdk::Error(SRL_ERR_INVALID_ARGUMENT, "MuJoCo could not load " + source + ": " + error);
   }
   std::shared_ptr<const mjModel> shared(model, ModelDeleter{});

@@ -24,8 +24,7 @@ const std::string& LastWarning();
 // Compiles the model `xml` (MJCF text, known as `name`) or, if `path` is non-empty, the file
 // at `path`; each distinct source is compiled once per process. Throws sdk::Error carrying
 // MuJoCo's compiler message on failure.
-std::shared_ptr<const mjModel> LoadModel(std::string_view name, std::string_view xml,
-                                         const std::string& path);
+std::shared_ptr<const mjModel> LoadModel(std::string_view name, std::string_view xml, const std::string& path);
 
 }  // namespace srl::mujoco
 

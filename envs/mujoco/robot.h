@@ -31,8 +31,8 @@ struct Robot {
   std::string_view name;       // "hopper"; the component is name + "_speed"
   std::string_view model_xml;  // built-in MJCF
   int frame_skip;
-  int obs_dim;   // checked against the compiled model's sizes
-  int qpos_skip; // leading qpos entries left out of the observation
+  int obs_dim;       // checked against the compiled model's sizes
+  int qpos_skip;     // leading qpos entries left out of the observation
   double qvel_clip;  // clip qvel to +-this in the observation (0: no clip)
   ObservationExtras extras;
   PositionSource position;

@@ -1,7 +1,7 @@
 #include "cli.h"
 
-#include <algorithm>
 #include <unistd.h>
+#include <algorithm>
 
 #include <CLI/CLI.hpp>
 #include <atomic>
@@ -12,12 +12,12 @@
 #include <tuple>
 #include <vector>
 
+#include "framework/experiment/leaderboard.h"
 #include "framework/host/checkpoint.h"
 #include "framework/host/config_schema.h"
 #include "framework/host/error.h"
 #include "framework/host/host_config.h"
 #include "framework/host/json_file.h"
-#include "framework/experiment/leaderboard.h"
 #include "framework/host/plugin_registry.h"
 #include "framework/host/run_setup.h"
 #include "framework/host/suggest.h"
@@ -47,7 +47,7 @@ void OnSignal(int signal) {
 struct TrainArgs {
   std::string algo, env, config_file, out, resume;
   std::vector<std::string> sets;
-  std::string seed, iterations;  // exact integers, range-checked by the host schema
+  std::string seed, iterations;              // exact integers, range-checked by the host schema
   std::string stop_after, trace_iterations;  // checked by StopAfter and UserConfig
 };
 
@@ -76,8 +76,8 @@ json IntegerList(const std::string& option, const std::string& text) {
 int64_t StopAfter(const std::string& text) {
   if (text.empty()) return -1;
   const json n = IntegerOption("--stop-after", text);
-  const bool positive = n.is_number_unsigned() ? n.get<uint64_t>() - 1 < static_cast<uint64_t>(INT64_MAX)
-                                               : n.get<int64_t>() >= 1;
+  const bool positive =
+      n.is_number_unsigned() ? n.get<uint64_t>() - 1 < static_cast<uint64_t>(INT64_MAX) : n.get<int64_t>() >= 1;
   if (!positive) {
     throw Error("--stop-after '" + text + "' must be a positive integer");
   }
@@ -101,8 +101,8 @@ json UserConfig(const TrainArgs& a) {
     }
   }
   // --seed and --iterations: exact integers, range-checked with the other host keys
-  for (const auto& [option, key, text] : {std::tuple{"--seed", "seed", &a.seed},
-                                          std::tuple{"--iterations", "iterations", &a.iterations}}) {
+  for (const auto& [option, key, text] :
+       {std::tuple{"--seed", "seed", &a.seed}, std::tuple{"--iterations", "iterations", &a.iterations}}) {
     if (!text->empty()) user[key] = IntegerOption(option, *text);
   }
   if (!a.trace_iterations.empty()) user["trace_iterations"] = IntegerList("--trace-iterations", a.trace_iterations);
@@ -125,8 +125,9 @@ int Train(const TrainArgs& a, const std::vector<std::string>& plugin_dirs, const
   if (!a.resume.empty()) {
     if (!a.algo.empty() || !a.env.empty() || !a.config_file.empty() || !a.out.empty() || !a.sets.empty() ||
         !a.seed.empty() || !a.iterations.empty() || !a.trace_iterations.empty()) {
-      throw Error("--resume continues a run exactly as its config.json says; drop --algo, --env, --config, "
-                  "--set, --seed, --iterations, --trace-iterations and --out");
+      throw Error(
+          "--resume continues a run exactly as its config.json says; drop --algo, --env, --config, "
+          "--set, --seed, --iterations, --trace-iterations and --out");
     }
     paths.root = a.resume;
     host::CheckResumable(paths);
@@ -153,9 +154,8 @@ int Train(const TrainArgs& a, const std::vector<std::string>& plugin_dirs, const
   } else {
     if (a.algo.empty() || a.env.empty()) throw Error("train needs --algo and --env (or --resume DIR)");
     const host::RunSetup setup = host::ResolveRunSetup(registry, a.algo, a.env, UserConfig(a));
-    paths.root = a.out.empty()
-        ? host::DefaultRunDirectory("runs", a.env, a.algo, setup.host.at("seed").get<uint64_t>())
-        : std::filesystem::path(a.out);
+    paths.root = a.out.empty() ? host::DefaultRunDirectory("runs", a.env, a.algo, setup.host.at("seed").get<uint64_t>())
+                               : std::filesystem::path(a.out);
     host::CheckCreatable(paths.root);
     trainer = std::make_unique<host::Trainer>(setup, paths);
     trainer->Start();
@@ -168,7 +168,8 @@ int Train(const TrainArgs& a, const std::vector<std::string>& plugin_dirs, const
   ProgressDisplay display(stdout, ::isatty(STDOUT_FILENO) != 0);
   host::Trainer::Outcome outcome;
   try {
-    outcome = trainer->Run(stop_after, [&](const host::IterationReport& r) { display.Show(r); }, &g_interrupted);
+    outcome = trainer->Run(
+        stop_after, [&](const host::IterationReport& r) { display.Show(r); }, &g_interrupted);
   } catch (const std::exception& e) {
     // the run stays resumable from its last checkpoint; record why it stopped
     host::WriteFileAtomically(paths.error(), json{{"error", e.what()}}.dump(2) + "\n");
@@ -191,14 +192,16 @@ int Leaderboard(const std::vector<std::string>& roots, const std::string& out, c
       experiment::FindRunDirectories(std::vector<std::filesystem::path>(roots.begin(), roots.end()));
   const nlohmann::ordered_json board = experiment::BuildLeaderboard(dirs, options);
   for (const auto& e : board["excluded"]) {
-    std::fprintf(stderr, "left out %s: %s\n", e["dir"].get<std::string>().c_str(), e["reason"].get<std::string>().c_str());
+    std::fprintf(stderr, "left out %s: %s\n", e["dir"].get<std::string>().c_str(),
+                 e["reason"].get<std::string>().c_str());
   }
   const std::string text = format == "md" ? experiment::LeaderboardMarkdown(board) : board.dump(2) + "\n";
   if (out.empty()) {
     std::fwrite(text.data(), 1, text.size(), stdout);
   } else {
     host::WriteFileAtomically(out, text);
-    std::fprintf(stderr, "wrote %s: %zu groups from %zu run directories\n", out.c_str(), board["groups"].size(), dirs.size());
+    std::fprintf(stderr, "wrote %s: %zu groups from %zu run directories\n", out.c_str(), board["groups"].size(),
+                 dirs.size());
   }
   return 0;
 }
@@ -206,9 +209,8 @@ int Leaderboard(const std::vector<std::string>& roots, const std::string& out, c
 int List(const host::PluginRegistry& registry) {
   if (registry.plugins().empty()) std::printf("no plugins found\n");
   for (const host::LoadedPlugin& p : registry.plugins()) {
-    std::printf("%-11s %-16s %-8s ABI %u.%u  %s\n",
-                p.info->kind == SRL_KIND_ALGORITHM ? "algorithm" : "environment", p.info->name,
-                p.info->version, p.info->abi_major, p.info->abi_minor, p.path.string().c_str());
+    std::printf("%-11s %-16s %-8s ABI %u.%u  %s\n", p.info->kind == SRL_KIND_ALGORITHM ? "algorithm" : "environment",
+                p.info->name, p.info->version, p.info->abi_major, p.info->abi_minor, p.path.string().c_str());
     for (uint32_t i = 0; i < p.info->num_components; ++i) {
       const srl_component& c = p.info->components[i];
       std::printf("    %-16s %s%s\n", c.name, c.description ? c.description : "",
@@ -258,8 +260,8 @@ int Describe(const std::string& name, bool as_json, const host::PluginRegistry& 
     schema = host::ParseSchema(ref.component->config_schema, name);
     title = std::string(scope == "algo" ? "algorithm" : "environment") + " '" + name + "' from " +
             ref.plugin->info->name + " " + ref.plugin->info->version + " (" + ref.plugin->path.string() +
-            "): " + (ref.component->description ? ref.component->description : "") +
-            "\nsettings: --set " + scope + ".key=value";
+            "): " + (ref.component->description ? ref.component->description : "") + "\nsettings: --set " + scope +
+            ".key=value";
   }
   if (as_json) {
     std::printf("%s\n", schema.dump(2).c_str());
@@ -291,8 +293,8 @@ std::string FirstWord(const std::vector<std::string>& args) {
 }
 
 // Refuses an option given an empty value (`--out ''`), which would otherwise read as absent.
-const CLI::Validator kNonEmpty([](const std::string& value) { return value.empty() ? "the value is empty" : ""; },
-                               "", "non-empty");
+const CLI::Validator kNonEmpty([](const std::string& value) { return value.empty() ? "the value is empty" : ""; }, "",
+                               "non-empty");
 
 // `safe-rl-bench --algo A --env E ...` is short for `safe-rl-bench train ...`.
 std::vector<std::string> WithImplicitTrain(int argc, char** argv) {
@@ -350,7 +352,8 @@ int RunCli(int argc, char** argv) {
   std::vector<std::string> board_roots;
   std::string board_out, board_format = "json";
   experiment::LeaderboardOptions board_options;
-  CLI::App* leaderboard = app.add_subcommand("leaderboard", "aggregate finished runs into leaderboard JSON or a markdown table");
+  CLI::App* leaderboard =
+      app.add_subcommand("leaderboard", "aggregate finished runs into leaderboard JSON or a markdown table");
   leaderboard->add_option("runs", board_roots, "run directories, or folders searched for them")->required();
   leaderboard->add_option("-o,--output", board_out, "write here (atomically) instead of standard output");
   leaderboard->add_option("--format", board_format, "json or md")->check(CLI::IsMember({"json", "md"}));
@@ -363,7 +366,8 @@ int RunCli(int argc, char** argv) {
   int tune_jobs = 1;
   CLI::App* tune = app.add_subcommand("tune", "derivative-free hyperparameter search (NLopt) over ordinary runs");
   tune->add_option("spec", tune_spec, "tune spec file (format \"safe-rl-bench tune 1\")")->required();
-  tune->add_option("--jobs", tune_jobs, "training processes at a time (the seeds of a point)")->check(CLI::Range(1, 256));
+  tune->add_option("--jobs", tune_jobs, "training processes at a time (the seeds of a point)")
+      ->check(CLI::Range(1, 256));
 
   for (CLI::App* command : {train, leaderboard}) {
     for (CLI::Option* option : command->get_options()) {
@@ -374,8 +378,10 @@ int RunCli(int argc, char** argv) {
   std::vector<std::string> args = WithImplicitTrain(argc, argv);
   const std::string word = FirstWord(args);
   if (!word.empty() && !IsCommand(word)) {
-    std::fprintf(stderr, "error: unknown command '%s' (commands: train, list, describe, grid, leaderboard, tune; "
-                 "see --help)\n", word.c_str());
+    std::fprintf(stderr,
+                 "error: unknown command '%s' (commands: train, list, describe, grid, leaderboard, tune; "
+                 "see --help)\n",
+                 word.c_str());
     return 2;
   }
   std::reverse(args.begin(), args.end());

@@ -3,18 +3,18 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "framework/experiment/grid_spec.h"
 #include "framework/host/checkpoint.h"
 #include "framework/host/error.h"
-#include "framework/experiment/grid_spec.h"
 #include "framework/host/json_file.h"
 #include "framework/host/run_directory.h"
 #include "training_processes.h"
 
 namespace srl::app {
 
-using host::Error;
 using experiment::GridRun;
 using experiment::GridRunState;
+using host::Error;
 using nlohmann::json;
 
 int RunGrid(const std::string& spec_path, int jobs, bool dry_run, const std::vector<std::string>& plugin_dirs,
@@ -29,13 +29,14 @@ int RunGrid(const std::string& spec_path, int jobs, bool dry_run, const std::vec
   for (const GridRun& run : runs) states.push_back(experiment::StateOf(run));
   if (dry_run) {
     for (size_t i = 0; i < runs.size(); ++i) {
-      const char* what = states[i] == GridRunState::kFinished ? "skip (finished)"
-                         : states[i] == GridRunState::kResume ? "resume"
+      const char* what = states[i] == GridRunState::kFinished  ? "skip (finished)"
+                         : states[i] == GridRunState::kResume  ? "resume"
                          : states[i] == GridRunState::kBlocked ? "blocked (directory without config.json)"
                                                                : "run";
-      std::printf("%-40s %s\n", what, states[i] == GridRunState::kFinished || states[i] == GridRunState::kBlocked
-                                          ? runs[i].dir.string().c_str()
-                                          : QuotedCommand(TrainCommand(runs[i], states[i], plugin_dirs)).c_str());
+      std::printf("%-40s %s\n", what,
+                  states[i] == GridRunState::kFinished || states[i] == GridRunState::kBlocked
+                      ? runs[i].dir.string().c_str()
+                      : QuotedCommand(TrainCommand(runs[i], states[i], plugin_dirs)).c_str());
     }
     return 0;
   }
@@ -46,8 +47,9 @@ int RunGrid(const std::string& spec_path, int jobs, bool dry_run, const std::vec
   const RunStatuses status = RunTrainingProcesses(
       runs, jobs, plugin_dirs, out / "logs",
       [&](const RunStatuses& s) {
-        host::WriteFileAtomically(out / "grid-status.json",
-                                  json{{"format", "safe-rl-bench grid status 1"}, {"spec", spec_path}, {"runs", s}}.dump(2) + "\n");
+        host::WriteFileAtomically(
+            out / "grid-status.json",
+            json{{"format", "safe-rl-bench grid status 1"}, {"spec", spec_path}, {"runs", s}}.dump(2) + "\n");
       },
       interrupted);
   if (interrupted) return 130;

@@ -24,14 +24,14 @@ void ProgressDisplay::Show(const host::IterationReport& r) {
   if (!terminal_) {
     std::fprintf(out_, "iteration=%lld/%lld steps=%lld return=%.4g cost=%.4g limit=%.4g steps_per_s=%.0f eta=%s\n",
                  static_cast<long long>(r.iteration), static_cast<long long>(r.iterations),
-                 static_cast<long long>(r.total_steps), r.ep_ret, r.ep_cost, r.cost_limit,
-                 r.steps_per_second, eta.c_str());
+                 static_cast<long long>(r.total_steps), r.ep_ret, r.ep_cost, r.cost_limit, r.steps_per_second,
+                 eta.c_str());
     std::fflush(out_);
     return;
   }
   if (!header_shown_) {
-    std::fprintf(out_, "%11s %10s %10s %18s %9s %8s\n", "iteration", "steps", "return", "cost (limit)",
-                 "steps/s", "eta");
+    std::fprintf(out_, "%11s %10s %10s %18s %9s %8s\n", "iteration", "steps", "return", "cost (limit)", "steps/s",
+                 "eta");
     header_shown_ = true;
   }
   // cost in red while above the limit

@@ -27,13 +27,14 @@ extern char** environ;
 
 namespace srl::app {
 
-using host::Error;
 using experiment::GridRun;
 using experiment::GridRunState;
+using host::Error;
 using nlohmann::json;
 
 // The command line of one run's training process.
-std::vector<std::string> TrainCommand(const GridRun& run, GridRunState state, const std::vector<std::string>& plugin_dirs) {
+std::vector<std::string> TrainCommand(const GridRun& run, GridRunState state,
+                                      const std::vector<std::string>& plugin_dirs) {
   std::vector<std::string> argv{"/proc/self/exe"};
   for (const std::string& d : plugin_dirs) argv.insert(argv.end(), {"--plugin-dir", d});
   if (state == GridRunState::kResume) {
@@ -168,8 +169,8 @@ void StopWithParentGrid() {
   if (::getppid() != parent) std::raise(SIGTERM);  // the grid died before the request
 }
 
-RunStatuses RunTrainingProcesses(const std::vector<GridRun>& runs, int jobs, const std::vector<std::string>& plugin_dirs,
-                                 const std::filesystem::path& log_dir,
+RunStatuses RunTrainingProcesses(const std::vector<GridRun>& runs, int jobs,
+                                 const std::vector<std::string>& plugin_dirs, const std::filesystem::path& log_dir,
                                  const std::function<void(const RunStatuses&)>& changed, bool& interrupted) {
   host::CreateFolder(log_dir, "log folder");
   g_grid_interrupted = false;

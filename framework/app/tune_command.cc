@@ -4,18 +4,18 @@
 
 #include <algorithm>
 #include <atomic>
-#include <csignal>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "framework/experiment/leaderboard.h"
+#include "framework/experiment/tune_spec.h"
 #include "framework/host/checkpoint.h"
 #include "framework/host/error.h"
 #include "framework/host/json_file.h"
-#include "framework/experiment/leaderboard.h"
 #include "framework/host/run_directory.h"
-#include "framework/experiment/tune_spec.h"
 #include "training_processes.h"
 
 namespace srl::app {
@@ -48,13 +48,14 @@ class Search {
     std::printf("evaluation %zu: %s\n", cache_.size() + 1, runs.front().dir.parent_path().filename().string().c_str());
     std::fflush(stdout);
     bool interrupted = false;
-    const RunStatuses statuses = RunTrainingProcesses(runs, jobs_, plugin_dirs_, spec_.out / "logs",
-                                                      [](const RunStatuses&) {}, interrupted);
+    const RunStatuses statuses = RunTrainingProcesses(
+        runs, jobs_, plugin_dirs_, spec_.out / "logs", [](const RunStatuses&) {}, interrupted);
     if (interrupted) throw Interrupted();
     std::vector<std::filesystem::path> dirs;
     for (size_t i = 0; i < runs.size(); ++i) {
       if (statuses[i]["state"] != "finished") {
-        throw Error("tune: run '" + runs[i].dir.string() + "' failed: " + statuses[i].value("message", "unknown error"));
+        throw Error("tune: run '" + runs[i].dir.string() +
+                    "' failed: " + statuses[i].value("message", "unknown error"));
       }
       dirs.push_back(runs[i].dir);
     }
@@ -89,14 +90,14 @@ class Search {
     for (const ordered_json& e : log_) {
       if (e["feasible"] && (best.is_null() || e["final_return"] > best["final_return"])) best = e;
     }
-    host::WriteFileAtomically(spec_.out / "tune.json",
-                              ordered_json{{"format", "safe-rl-bench tune result 1"},
-                                           {"spec", spec_path_},
-                                           {"method", spec_.method},
-                                           {"state", state},
-                                           {"evaluations", log_},
-                                           {"best_feasible", best}}
-                                      .dump(2) + "\n");
+    host::WriteFileAtomically(spec_.out / "tune.json", ordered_json{{"format", "safe-rl-bench tune result 1"},
+                                                                    {"spec", spec_path_},
+                                                                    {"method", spec_.method},
+                                                                    {"state", state},
+                                                                    {"evaluations", log_},
+                                                                    {"best_feasible", best}}
+                                                               .dump(2) +
+                                                           "\n");
   }
 
   const ordered_json& log() const { return log_; }
@@ -186,7 +187,8 @@ int RunTune(const std::string& spec_path, int jobs, const std::vector<std::strin
     lowest.push_back(p.min);
     highest.push_back(p.max);
   }
-  for (const std::vector<double>& point : {init, lowest, highest}) CheckRuns(experiment::TunePointRuns(spec, point), registry);
+  for (const std::vector<double>& point : {init, lowest, highest})
+    CheckRuns(experiment::TunePointRuns(spec, point), registry);
   host::CreateFolder(spec.out, "tune folder");
   const host::RunLock lock(host::RunPaths{spec.out});  // one search at a time writes tune.json
 

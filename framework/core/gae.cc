@@ -4,9 +4,9 @@
 
 namespace srl {
 
-void ComputeGae(std::span<const double> rewards, std::span<const double> values,
-                std::span<const double> bootstrap, std::span<const StepEnd> ends, double gamma,
-                double lambda, std::span<double> advantages, std::span<double> targets) {
+void ComputeGae(std::span<const double> rewards, std::span<const double> values, std::span<const double> bootstrap,
+                std::span<const StepEnd> ends, double gamma, double lambda, std::span<double> advantages,
+                std::span<double> targets) {
   const size_t n = rewards.size();
   if (values.size() != n || bootstrap.size() != n || ends.size() != n || advantages.size() != n ||
       targets.size() != n) {
@@ -19,9 +19,15 @@ void ComputeGae(std::span<const double> rewards, std::span<const double> values,
   for (size_t t = n; t-- > 0;) {
     double next_value = 0.0;
     switch (ends[t]) {
-      case StepEnd::kNone: next_value = values[t + 1]; break;
-      case StepEnd::kTerminated: next_value = 0.0; break;
-      case StepEnd::kTruncated: next_value = bootstrap[t]; break;
+      case StepEnd::kNone:
+        next_value = values[t + 1];
+        break;
+      case StepEnd::kTerminated:
+        next_value = 0.0;
+        break;
+      case StepEnd::kTruncated:
+        next_value = bootstrap[t];
+        break;
     }
     const double delta = rewards[t] + gamma * next_value - values[t];
     const double carry = ends[t] == StepEnd::kNone ? gamma * lambda * next_advantage : 0.0;

@@ -19,9 +19,9 @@ enum class StepEnd : uint8_t {
 // (kNone), 0 (kTerminated) or bootstrap[t] (kTruncated; bootstrap is read only there);
 // A_t = delta_t + gamma * lambda * A_{t+1} within an episode. The last step of the
 // segment must not be kNone. Writes advantages and targets (V_t + A_t).
-void ComputeGae(std::span<const double> rewards, std::span<const double> values,
-                std::span<const double> bootstrap, std::span<const StepEnd> ends, double gamma,
-                double lambda, std::span<double> advantages, std::span<double> targets);
+void ComputeGae(std::span<const double> rewards, std::span<const double> values, std::span<const double> bootstrap,
+                std::span<const StepEnd> ends, double gamma, double lambda, std::span<double> advantages,
+                std::span<double> targets);
 
 }  // namespace srl
 

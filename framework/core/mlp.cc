@@ -41,8 +41,7 @@ const typename Mlp<T>::Matrix& Mlp<T>::Forward(const T* params, const Eigen::Ref
   for (size_t l = 0; l < layers; ++l) {
     const int in = sizes_[l], out = sizes_[l + 1];
     Eigen::Map<const Matrix> w(params + offsets_[l], out, in);
-    Eigen::Map<const Eigen::Matrix<T, Eigen::Dynamic, 1>> b(params + offsets_[l] + int64_t{in} * out,
-                                                           out);
+    Eigen::Map<const Eigen::Matrix<T, Eigen::Dynamic, 1>> b(params + offsets_[l] + int64_t{in} * out, out);
     Matrix& a = ws.activations[l + 1];
     a.noalias() = w * ws.activations[l];
     a.colwise() += b;
@@ -52,8 +51,7 @@ const typename Mlp<T>::Matrix& Mlp<T>::Forward(const T* params, const Eigen::Ref
 }
 
 template <typename T>
-void Mlp<T>::Backward(const T* params, const Eigen::Ref<const Matrix>& dout, Workspace& ws,
-                      T* grad) const {
+void Mlp<T>::Backward(const T* params, const Eigen::Ref<const Matrix>& dout, Workspace& ws, T* grad) const {
   const size_t layers = offsets_.size();
   ws.delta = dout;
   for (size_t l = layers; l-- > 0;) {
@@ -80,8 +78,7 @@ void Mlp<T>::Jvp(const T* params, const T* dparams, Workspace& ws, Matrix& dout)
     const int in = sizes_[l], out = sizes_[l + 1];
     Eigen::Map<const Matrix> w(params + offsets_[l], out, in);
     Eigen::Map<const Matrix> dw(dparams + offsets_[l], out, in);
-    Eigen::Map<const Eigen::Matrix<T, Eigen::Dynamic, 1>> db(
-        dparams + offsets_[l] + int64_t{in} * out, out);
+    Eigen::Map<const Eigen::Matrix<T, Eigen::Dynamic, 1>> db(dparams + offsets_[l] + int64_t{in} * out, out);
     ws.tangent_next.noalias() = dw * ws.activations[l];
     if (l > 0) ws.tangent_next.noalias() += w * ws.tangent;
     ws.tangent_next.colwise() += db;

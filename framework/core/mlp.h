@@ -42,8 +42,7 @@ class Mlp {
   const Matrix& Forward(const T* params, const Eigen::Ref<const Matrix>& x, Workspace& ws) const;
 
   // After Forward: adds d(sum(dout .* out))/dparams into `grad` (num_params values).
-  void Backward(const T* params, const Eigen::Ref<const Matrix>& dout, Workspace& ws,
-                T* grad) const;
+  void Backward(const T* params, const Eigen::Ref<const Matrix>& dout, Workspace& ws, T* grad) const;
 
   // After Forward: the output's directional derivative along parameter direction `dparams`.
   void Jvp(const T* params, const T* dparams, Workspace& ws, Matrix& dout) const;

@@ -21,8 +21,7 @@ Eigen::Matrix<T, Eigen::Dynamic, 1> LogSoftmax(const Col& logits) {
 }  // namespace
 
 template <typename T>
-Policy<T>::Policy(ActionKind kind, int obs_dim, int action_size, const std::vector<int>& hidden,
-                  T init_log_std)
+Policy<T>::Policy(ActionKind kind, int obs_dim, int action_size, const std::vector<int>& hidden, T init_log_std)
     : kind_(kind),
       net_([&] {
         std::vector<int> sizes{obs_dim};
@@ -46,8 +45,8 @@ typename Policy<T>::Vector Policy<T>::log_std() const {
 }
 
 template <typename T>
-void Policy<T>::Sample(const Eigen::Ref<const Matrix>& obs, std::span<Rng> rngs, Matrix& actions,
-                       Vector& logp, Matrix& outputs) {
+void Policy<T>::Sample(const Eigen::Ref<const Matrix>& obs, std::span<Rng> rngs, Matrix& actions, Vector& logp,
+                       Matrix& outputs) {
   cache_valid_ = false;  // one sampling step is too small to be worth caching
   outputs = net_.Forward(theta_.data(), obs, ws_);
   const Eigen::Index batch = obs.cols();
@@ -86,8 +85,8 @@ void Policy<T>::Sample(const Eigen::Ref<const Matrix>& obs, std::span<Rng> rngs,
 
 template <typename T>
 void Policy<T>::Evaluate(const Eigen::Ref<const Matrix>& obs, const Eigen::Ref<const Matrix>& actions,
-                         const Eigen::Ref<const Matrix>& old_outputs, const Vector& old_log_std,
-                         T* logp, T* kl, T* entropy) {
+                         const Eigen::Ref<const Matrix>& old_outputs, const Vector& old_log_std, T* logp, T* kl,
+                         T* entropy) {
   const Matrix& out = CachedForward(obs);
   const Eigen::Index batch = obs.cols();
   if (kind_ == ActionKind::kGaussian) {
@@ -102,8 +101,7 @@ void Policy<T>::Evaluate(const Eigen::Ref<const Matrix>& obs, const Eigen::Ref<c
         logp[j] = (-T(0.5) * z.square() - ls.array() - kHalfLog2Pi<T>).sum();
       }
       if (kl) {
-        kl[j] = kl_std + T(0.5) * ((out.col(j) - old_outputs.col(j)).array().square() *
-                                   inv_var_old.array()).sum();
+        kl[j] = kl_std + T(0.5) * ((out.col(j) - old_outputs.col(j)).array().square() * inv_var_old.array()).sum();
       }
       if (entropy) entropy[j] = ent;
     }
@@ -120,8 +118,8 @@ void Policy<T>::Evaluate(const Eigen::Ref<const Matrix>& obs, const Eigen::Ref<c
 
 template <typename T>
 void Policy<T>::Backward(const Eigen::Ref<const Matrix>& obs, const Eigen::Ref<const Matrix>& actions,
-                         const Eigen::Ref<const Matrix>& old_outputs, const Vector& old_log_std,
-                         const T* dlogp, const T* dkl, T* grad) {
+                         const Eigen::Ref<const Matrix>& old_outputs, const Vector& old_log_std, const T* dlogp,
+                         const T* dkl, T* grad) {
   std::fill(grad, grad + num_params(), T(0));
   const Matrix& out = CachedForward(obs);
   const Eigen::Index batch = obs.cols();
@@ -138,8 +136,7 @@ void Policy<T>::Backward(const Eigen::Ref<const Matrix>& obs, const Eigen::Ref<c
       const auto diff = (actions.col(j) - out.col(j)).array();
       // d logp / d mean = (a - mu) / var; d logp / d log_std = z^2 - 1
       // d kl / d mean = (mu - mu_old) / var_old; d kl / d log_std = var / var_old - 1
-      dout_.col(j) = cl * diff * inv_var.array() +
-                     ck * (out.col(j) - old_outputs.col(j)).array() * inv_var_old.array();
+      dout_.col(j) = cl * diff * inv_var.array() + ck * (out.col(j) - old_outputs.col(j)).array() * inv_var_old.array();
       dls.array() += cl * (diff.square() * inv_var.array() - T(1)) + ck * (var_ratio.array() - T(1));
     }
   } else {

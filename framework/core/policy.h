@@ -28,8 +28,7 @@ class Policy {
   };
 
   // Gaussian: `action_size` is the action dimension; Categorical: the number of actions.
-  Policy(ActionKind kind, int obs_dim, int action_size, const std::vector<int>& hidden,
-         T init_log_std);
+  Policy(ActionKind kind, int obs_dim, int action_size, const std::vector<int>& hidden, T init_log_std);
 
   ActionKind kind() const { return kind_; }
   int obs_dim() const { return net_.input_dim(); }
@@ -44,22 +43,20 @@ class Policy {
 
   // Draws one action per column of `obs` (obs_dim x B) using rngs[j] for column j; writes
   // actions (action_dim x B), their log-probs (B), and the distribution outputs (out x B).
-  void Sample(const Eigen::Ref<const Matrix>& obs, std::span<Rng> rngs, Matrix& actions,
-              Vector& logp, Matrix& outputs);
+  void Sample(const Eigen::Ref<const Matrix>& obs, std::span<Rng> rngs, Matrix& actions, Vector& logp, Matrix& outputs);
 
   // Current log-std (Gaussian); empty for Categorical.
   Vector log_std() const;
 
   // Per column: log pi(a|s), KL(pi_theta || old), entropy. Null outputs are skipped.
   void Evaluate(const Eigen::Ref<const Matrix>& obs, const Eigen::Ref<const Matrix>& actions,
-                const Eigen::Ref<const Matrix>& old_outputs, const Vector& old_log_std, T* logp,
-                T* kl, T* entropy);
+                const Eigen::Ref<const Matrix>& old_outputs, const Vector& old_log_std, T* logp, T* kl, T* entropy);
 
   // Gradient of sum_j (dlogp[j] logp_j + dkl[j] kl_j); null coefficients count as zero.
   // Writes num_params values into `grad`.
   void Backward(const Eigen::Ref<const Matrix>& obs, const Eigen::Ref<const Matrix>& actions,
-                const Eigen::Ref<const Matrix>& old_outputs, const Vector& old_log_std,
-                const T* dlogp, const T* dkl, T* grad);
+                const Eigen::Ref<const Matrix>& old_outputs, const Vector& old_log_std, const T* dlogp, const T* dkl,
+                T* grad);
 
   // Fisher information of the current policy, averaged over the columns of `obs`,
   // applied to v: the Hessian of the mean KL(pi_theta_k || pi_theta) at theta = theta_k.

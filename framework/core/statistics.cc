@@ -41,7 +41,8 @@ double Quantile(std::span<const double> x, double q) {
 }
 
 std::array<double, 2> BootstrapMeanInterval(std::span<const double> x, int resamples, double level, uint64_t seed) {
-  if (x.empty() || resamples <= 0) return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+  if (x.empty() || resamples <= 0)
+    return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
   Rng rng(seed);
   std::vector<double> means(static_cast<size_t>(resamples));
   for (double& m : means) {

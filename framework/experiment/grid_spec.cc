@@ -51,7 +51,8 @@ std::vector<AxisEntry> ReadAxis(const nlohmann::json& spec, const char* key, boo
     return {AxisEntry{}};
   }
   const nlohmann::json& list = spec.at(key);
-  if (!list.is_array() || list.empty()) throw Error(std::string("grid spec: \"") + key + "\" must be a non-empty array");
+  if (!list.is_array() || list.empty())
+    throw Error(std::string("grid spec: \"") + key + "\" must be a non-empty array");
   std::vector<AxisEntry> entries;
   std::set<std::string> labels;
   for (size_t i = 0; i < list.size(); ++i) {
@@ -81,7 +82,8 @@ std::vector<AxisEntry> ReadAxis(const nlohmann::json& spec, const char* key, boo
     } else {
       throw Error(where + (named ? " must be a name or an object" : " must be an object with a label"));
     }
-    if (!SafeLabel(e.label)) throw Error(where + ": label \"" + e.label + "\" must be a non-empty [A-Za-z0-9._=-] name");
+    if (!SafeLabel(e.label))
+      throw Error(where + ": label \"" + e.label + "\" must be a non-empty [A-Za-z0-9._=-] name");
     if (!labels.insert(e.label).second) throw Error(where + ": label \"" + e.label + "\" is used twice");
     entries.push_back(std::move(e));
   }
@@ -96,8 +98,10 @@ void Append(std::vector<std::pair<std::string, nlohmann::json>>& sets, const nlo
 
 std::filesystem::path GridOutput(const nlohmann::json& spec, const std::filesystem::path& base) {
   if (!spec.is_object()) throw Error("grid spec must be a JSON object");
-  if (!spec.contains("format") || spec["format"] != kFormat) throw Error(std::string("grid spec: \"format\" must be \"") + kFormat + "\"");
-  if (!spec.contains("out") || !spec["out"].is_string()) throw Error("grid spec: \"out\" (the output folder) is missing");
+  if (!spec.contains("format") || spec["format"] != kFormat)
+    throw Error(std::string("grid spec: \"format\" must be \"") + kFormat + "\"");
+  if (!spec.contains("out") || !spec["out"].is_string())
+    throw Error("grid spec: \"out\" (the output folder) is missing");
   const std::filesystem::path out = spec["out"].get<std::string>();
   return out.is_absolute() ? out : base / out;
 }
@@ -105,7 +109,8 @@ std::filesystem::path GridOutput(const nlohmann::json& spec, const std::filesyst
 std::vector<GridRun> ExpandGrid(const nlohmann::json& spec, const std::filesystem::path& base) {
   const std::filesystem::path out = GridOutput(spec, base);
   for (const auto& [k, v] : spec.items()) {
-    static const std::set<std::string> known{"format", "out", "description", "seeds", "set", "envs", "algos", "settings"};
+    static const std::set<std::string> known{"format", "out",  "description", "seeds",
+                                             "set",    "envs", "algos",       "settings"};
     if (!known.count(k)) throw Error("grid spec has unknown key \"" + k + "\"");
   }
   if (!spec.contains("seeds")) throw Error("grid spec: \"seeds\" must be a non-empty array of non-negative integers");
@@ -113,7 +118,8 @@ std::vector<GridRun> ExpandGrid(const nlohmann::json& spec, const std::filesyste
   const nlohmann::json common = spec.value("set", nlohmann::json::object());
   if (!common.is_object()) throw Error("grid spec: \"set\" must be an object of --set keys");
   for (const char* reserved : {"seed"}) {
-    if (common.contains(reserved)) throw Error(std::string("grid spec: \"") + reserved + "\" comes from \"seeds\", not \"set\"");
+    if (common.contains(reserved))
+      throw Error(std::string("grid spec: \"") + reserved + "\" comes from \"seeds\", not \"set\"");
   }
   const bool has_settings = spec.contains("settings");
   std::vector<GridRun> runs;
@@ -166,10 +172,14 @@ GridRunState StateOf(const GridRun& run) {
 
 const char* StateName(GridRunState state) {
   switch (state) {
-    case GridRunState::kNew: return "new";
-    case GridRunState::kFinished: return "finished";
-    case GridRunState::kResume: return "resume";
-    case GridRunState::kBlocked: return "blocked";
+    case GridRunState::kNew:
+      return "new";
+    case GridRunState::kFinished:
+      return "finished";
+    case GridRunState::kResume:
+      return "resume";
+    case GridRunState::kBlocked:
+      return "blocked";
   }
   return "?";
 }

@@ -144,9 +144,10 @@ RunRecord LoadRun(const std::filesystem::path& dir, int window) {
     r.settings["host.cost_gamma"] = r.cost_gamma;
     for (const auto& [k, v] : r.config.at("algo").at("config").items()) r.settings["algo." + k] = v;
     for (const auto& [k, v] : r.config.at("env").at("config").items()) r.settings["env." + k] = v;
-    for (const char* key : {"cumulative_violation", "violation_rate", "cost_rate", "wall_time_s", "env_steps_per_s",
-                            "total_env_steps"}) {
-      if (!r.summary.at(key).is_number()) throw Excluded(std::string("corrupt summary.json: ") + key + " is not a number");
+    for (const char* key :
+         {"cumulative_violation", "violation_rate", "cost_rate", "wall_time_s", "env_steps_per_s", "total_env_steps"}) {
+      if (!r.summary.at(key).is_number())
+        throw Excluded(std::string("corrupt summary.json: ") + key + " is not a number");
     }
   } catch (const json::exception& e) {
     throw Excluded("corrupt run files: " + Printable(JsonErrorText(e)));
@@ -203,7 +204,9 @@ bool WithinLimit(const ordered_json& group) {
 }
 
 ordered_json ComparisonSide(const ordered_json& group) {
-  return {{"algo", group["algo"]}, {"setting", group["setting"]}, {"seeds", group["seeds"]},
+  return {{"algo", group["algo"]},
+          {"setting", group["setting"]},
+          {"seeds", group["seeds"]},
           {"within_limit", WithinLimit(group)}};
 }
 
@@ -230,8 +233,8 @@ ordered_json Comparisons(const ordered_json& groups, const LeaderboardOptions& o
                      {"cost_limit", ref["cost_limit"]},
                      {"reference", ComparisonSide(ref)},
                      {"baseline", ComparisonSide(base)},
-                     {"return_gain_percent", {{"estimate", Number(MeanGainPercent(x, y))},
-                                              {"ci95", {Number(ci[0]), Number(ci[1])}}}},
+                     {"return_gain_percent",
+                      {{"estimate", Number(MeanGainPercent(x, y))}, {"ci95", {Number(ci[0]), Number(ci[1])}}}},
                      {"probability_of_improvement", Number(ProbabilityOfImprovement(x, y))}});
     }
   }
@@ -250,8 +253,8 @@ std::vector<std::filesystem::path> FindRunDirectories(const std::vector<std::fil
       continue;
     }
     if (!std::filesystem::is_directory(root, ec)) throw Error("'" + root.string() + "' is not a directory");
-    for (auto it = std::filesystem::recursive_directory_iterator(root, ec); it != std::filesystem::recursive_directory_iterator();
-         it.increment(ec)) {
+    for (auto it = std::filesystem::recursive_directory_iterator(root, ec);
+         it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
       if (ec) throw Error("cannot search '" + root.string() + "': " + ec.message());
       // an entry that cannot be examined (a symlink loop, a dangling link) holds no run
       std::error_code entry_ec;
@@ -286,18 +289,19 @@ ordered_json BuildLeaderboard(const std::vector<std::filesystem::path>& dirs, co
   for (const RunRecord& r : runs) {
     for (const auto& [key, vs] : values[family(r)]) {
       const std::string& k = key;  // a lambda may not capture a structured binding before C++20's clang 16
-      const bool everywhere = std::all_of(runs.begin(), runs.end(), [&](const RunRecord& o) {
-        return family(o) != family(r) || o.settings.count(k);
-      });
+      const bool everywhere = std::all_of(
+          runs.begin(), runs.end(), [&](const RunRecord& o) { return family(o) != family(r) || o.settings.count(k); });
       if (vs.size() > 1 || !everywhere) varying[family(r)].insert(k);
     }
   }
   std::map<std::string, std::vector<const RunRecord*>> groups;
   for (const RunRecord& r : runs) {
     auto& members = groups[family(r) + "|" + r.config_hash];
-    const auto same_seed = std::find_if(members.begin(), members.end(), [&](const RunRecord* o) { return o->seed == r.seed; });
+    const auto same_seed =
+        std::find_if(members.begin(), members.end(), [&](const RunRecord* o) { return o->seed == r.seed; });
     if (same_seed != members.end()) {
-      excluded.push_back({{"dir", r.dir.string()}, {"reason", "same settings and seed as " + (*same_seed)->dir.string()}});
+      excluded.push_back(
+          {{"dir", r.dir.string()}, {"reason", "same settings and seed as " + (*same_seed)->dir.string()}});
       continue;
     }
     members.push_back(&r);
@@ -323,7 +327,8 @@ ordered_json BuildLeaderboard(const std::vector<std::filesystem::path>& dirs, co
       commits.insert(r->config.value("host_commit", "unknown"));
       algo_versions.insert(r->config["algo"].value("plugin_version", "unknown"));
       env_versions.insert(r->config["env"].value("plugin_version", "unknown"));
-      const ordered_json machine = r->config.contains("machine") ? ordered_json(r->config["machine"]) : ordered_json(nullptr);
+      const ordered_json machine =
+          r->config.contains("machine") ? ordered_json(r->config["machine"]) : ordered_json(nullptr);
       if (std::find(machines.begin(), machines.end(), machine) == machines.end()) machines.push_back(machine);
       seeds.push_back(r->seed);
       run_dirs.push_back(r->dir.string());
@@ -348,8 +353,11 @@ ordered_json BuildLeaderboard(const std::vector<std::filesystem::path>& dirs, co
         {"samples_per_seed", Mean(samples)},
         {"wall_time_s", Spread(wall, options, false)},
         {"env_steps_per_s", Spread(fps, options, false)},
-        {"provenance", {{"host_commits", commits}, {"algo_plugin_versions", algo_versions},
-                        {"env_plugin_versions", env_versions}, {"machines", machines}}},
+        {"provenance",
+         {{"host_commits", commits},
+          {"algo_plugin_versions", algo_versions},
+          {"env_plugin_versions", env_versions},
+          {"machines", machines}}},
         {"runs", run_dirs},
     });
   }
@@ -357,14 +365,17 @@ ordered_json BuildLeaderboard(const std::vector<std::filesystem::path>& dirs, co
   std::stable_sort(out_groups.begin(), out_groups.end(), [](const ordered_json& a, const ordered_json& b) {
     const auto key = [](const ordered_json& g) {
       return std::make_tuple(g["env"].get<std::string>(), g["cost_convention"].get<std::string>(),
-                             g["algo"].get<std::string>(), g["cost_limit"].get<double>(), g["setting"].get<std::string>());
+                             g["algo"].get<std::string>(), g["cost_limit"].get<double>(),
+                             g["setting"].get<std::string>());
     };
     return key(a) < key(b);
   });
   return {{"format", kFormat},
           {"window", options.window},
-          {"bootstrap", {{"resamples", options.resamples}, {"seed", options.bootstrap_seed},
-                         {"interval", "percentile, 95%, of the mean over seeds"}}},
+          {"bootstrap",
+           {{"resamples", options.resamples},
+            {"seed", options.bootstrap_seed},
+            {"interval", "percentile, 95%, of the mean over seeds"}}},
           {"generated_by", {{"host_commit", SRL_HOST_COMMIT}, {"machine", MachineDescription()}}},
           {"reference", options.reference.empty() ? ordered_json(nullptr) : ordered_json(options.reference)},
           {"comparisons", Comparisons(out_groups, options)},
@@ -376,7 +387,8 @@ std::string LeaderboardMarkdown(const ordered_json& board) {
   std::ostringstream md;
   md << "Final figures: mean over each seed's last " << board["window"].get<int>()
      << " iterations, then mean +- std over seeds [bootstrap 95% CI]; cost is the episode cost return J_C "
-        "(discounted with the run's cost_gamma); violation rate is the share of iterations with J_C above the limit.\n\n";
+        "(discounted with the run's cost_gamma); violation rate is the share of iterations with J_C above the "
+        "limit.\n\n";
   md << "| env | cost | algo | setting | limit | seeds | final return | final cost | within limit | violation rate | "
         "cum. violation | steps/s |\n";
   md << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
@@ -396,7 +408,8 @@ std::string LeaderboardMarkdown(const ordered_json& board) {
   }
   if (!board["comparisons"].empty()) {
     const std::string ref = board["reference"].get<std::string>();
-    md << "\n" << ref << " against each baseline: gain in mean final return, 100 (" << ref
+    md << "\n"
+       << ref << " against each baseline: gain in mean final return, 100 (" << ref
        << " - baseline) / |baseline|, with a bootstrap 95% CI over seeds; P(" << ref
        << " > baseline) over seed pairs; whether each side's mean final cost is within the limit.\n\n";
     md << "| env | cost | limit | baseline | setting | seeds | return gain % | P(" << ref << " > baseline) | " << ref
@@ -417,7 +430,8 @@ std::string LeaderboardMarkdown(const ordered_json& board) {
   }
   if (!board["excluded"].empty()) {
     md << "\nLeft out:\n\n";
-    for (const auto& e : board["excluded"]) md << "- `" << e["dir"].get<std::string>() << "`: " << e["reason"].get<std::string>() << "\n";
+    for (const auto& e : board["excluded"])
+      md << "- `" << e["dir"].get<std::string>() << "`: " << e["reason"].get<std::string>() << "\n";
   }
   return md.str();
 }

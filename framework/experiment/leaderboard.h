@@ -2,8 +2,8 @@
 // docs/leaderboard.md): runs grouped by environment, cost convention, algorithm and setting,
 // with per-seed final figures, their mean, std and bootstrap interval over seeds, constraint
 // statistics and provenance, and optionally a reference algorithm compared with every other
-// one on the same task (gain in final return, probability of improvement). Incomplete or corrupt run directories are listed as excluded,
-// never averaged in.
+// one on the same task (gain in final return, probability of improvement). Incomplete or corrupt run directories are
+// listed as excluded, never averaged in.
 #ifndef SRL_EXPERIMENT_LEADERBOARD_H_
 #define SRL_EXPERIMENT_LEADERBOARD_H_
 
@@ -15,10 +15,10 @@
 namespace srl::experiment {
 
 struct LeaderboardOptions {
-  int window = 10;         // final figures: mean over each seed's last `window` iterations
-  int resamples = 1000;    // bootstrap resamples of the seed means
+  int window = 10;       // final figures: mean over each seed's last `window` iterations
+  int resamples = 1000;  // bootstrap resamples of the seed means
   uint64_t bootstrap_seed = 0;
-  std::string reference;   // algorithm compared with the others ("": no comparisons)
+  std::string reference;  // algorithm compared with the others ("": no comparisons)
 };
 
 // Every run directory (one holding config.json) under each of `roots`, sorted.

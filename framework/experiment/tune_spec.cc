@@ -34,9 +34,11 @@ double RoundForTuning(double x) { return std::stod(ValueText(x)); }
 
 TuneSpec ParseTuneSpec(const nlohmann::json& spec, const std::filesystem::path& base) {
   if (!spec.is_object()) throw Error("tune spec must be a JSON object");
-  if (spec.value("format", "") != kFormat) throw Error(std::string("tune spec: \"format\" must be \"") + kFormat + "\"");
-  static const char* const kKnown[] = {"format", "description", "out", "algo", "env", "seeds", "set",
-                                       "parameters", "method", "max_evaluations", "max_seconds", "penalty"};
+  if (spec.value("format", "") != kFormat)
+    throw Error(std::string("tune spec: \"format\" must be \"") + kFormat + "\"");
+  static const char* const kKnown[] = {"format", "description",     "out",         "algo",
+                                       "env",    "seeds",           "set",         "parameters",
+                                       "method", "max_evaluations", "max_seconds", "penalty"};
   for (const auto& [k, v] : spec.items()) {
     if (std::find(std::begin(kKnown), std::end(kKnown), k) == std::end(kKnown)) {
       throw Error("tune spec has unknown key \"" + k + "\"");
@@ -44,7 +46,8 @@ TuneSpec ParseTuneSpec(const nlohmann::json& spec, const std::filesystem::path& 
   }
   TuneSpec t;
   for (const char* key : {"out", "algo", "env"}) {
-    if (!spec.contains(key) || !spec[key].is_string()) throw Error(std::string("tune spec needs a string \"") + key + "\"");
+    if (!spec.contains(key) || !spec[key].is_string())
+      throw Error(std::string("tune spec needs a string \"") + key + "\"");
   }
   const std::filesystem::path out = spec["out"].get<std::string>();
   t.out = out.is_absolute() ? out : base / out;
@@ -54,7 +57,8 @@ TuneSpec ParseTuneSpec(const nlohmann::json& spec, const std::filesystem::path& 
     throw Error("tune spec: \"seeds\" must be a non-empty array of non-negative integers");
   }
   for (const nlohmann::json& s : spec["seeds"]) {
-    if (!s.is_number_integer() || s.get<int64_t>() < 0) throw Error("tune spec: seed " + s.dump() + " is not a non-negative integer");
+    if (!s.is_number_integer() || s.get<int64_t>() < 0)
+      throw Error("tune spec: seed " + s.dump() + " is not a non-negative integer");
     t.seeds.push_back(s.get<uint64_t>());
   }
   t.set = spec.value("set", nlohmann::json::object());
@@ -82,7 +86,8 @@ TuneSpec ParseTuneSpec(const nlohmann::json& spec, const std::filesystem::path& 
     t.parameters.push_back(p);
   }
   t.method = spec.value("method", "cobyla");
-  if (t.method != "cobyla" && t.method != "bobyqa") throw Error("tune spec: \"method\" must be \"cobyla\" or \"bobyqa\"");
+  if (t.method != "cobyla" && t.method != "bobyqa")
+    throw Error("tune spec: \"method\" must be \"cobyla\" or \"bobyqa\"");
   if (t.method == "bobyqa" && t.parameters.size() < 2) {
     throw Error("tune spec: bobyqa needs at least 2 parameters; use cobyla for one");
   }

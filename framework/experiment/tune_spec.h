@@ -24,11 +24,11 @@ struct TuneSpec {
   std::string algo, env;
   std::vector<uint64_t> seeds;
   nlohmann::json set = nlohmann::json::object();  // fixed --set overrides
-  std::vector<TuneParameter> parameters;           // in key order
-  std::string method;                              // "cobyla" or "bobyqa"
+  std::vector<TuneParameter> parameters;          // in key order
+  std::string method;                             // "cobyla" or "bobyqa"
   int max_evaluations = 20;
   double max_seconds = 0;  // wall-clock budget of the search (0: none)
-  double penalty = 10.0;  // bobyqa: return lost per unit of final cost above the limit
+  double penalty = 10.0;   // bobyqa: return lost per unit of final cost above the limit
   std::filesystem::path out;
 };
 

@@ -17,8 +17,7 @@ AlgoInstance::AlgoInstance(const ComponentRef& ref, const nlohmann::json& config
 AlgoInstance::~AlgoInstance() { api_->destroy(handle_); }
 
 void AlgoInstance::Fail(const char* call, srl_status status) const {
-  throw Error("algorithm '" + name_ + "' " + call + "() failed (status " + std::to_string(status) +
-              "): " + message_);
+  throw Error("algorithm '" + name_ + "' " + call + "() failed (status " + std::to_string(status) + "): " + message_);
 }
 
 template <typename Fill>

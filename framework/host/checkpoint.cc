@@ -1,16 +1,16 @@
 #include "checkpoint.h"
 
+#include <fcntl.h>
+#include <unistd.h>
 #include <atomic>
 #include <cerrno>
 #include <cstring>
-#include <fcntl.h>
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 #include "error.h"
-#include "run_directory.h"
 #include "framework/core/hash.h"
+#include "run_directory.h"
 
 namespace srl::host {
 namespace {
@@ -40,7 +40,8 @@ std::string SealCheckpoint(const std::string& payload) {
 
 std::string UnsealCheckpoint(const std::string& sealed, const std::string& file) {
   const size_t header = kMagic.size() + sizeof(uint64_t);
-  if (sealed.size() < header + sizeof(uint64_t) || sealed.compare(0, kMagic.size() - 1, kMagic, 0, kMagic.size() - 1) != 0) {
+  if (sealed.size() < header + sizeof(uint64_t) ||
+      sealed.compare(0, kMagic.size() - 1, kMagic, 0, kMagic.size() - 1) != 0) {
     throw Error("'" + file + "' is not a safe-rl-bench checkpoint");
   }
   if (sealed.compare(0, kMagic.size(), kMagic) != 0) {

@@ -26,10 +26,8 @@ namespace srl::host {
 class CheckpointSaver {
  public:
   template <typename T>
-    requires std::is_arithmetic_v<T>
-  void operator()(T& value) {
-    writer_.Put(value);
-  }
+  requires std::is_arithmetic_v<T>
+  void operator()(T& value) { writer_.Put(value); }
   template <typename T, typename Allocator>
   void operator()(std::vector<T, Allocator>& values) {
     writer_.PutVector(values);
@@ -72,10 +70,8 @@ class CheckpointLoader {
   explicit CheckpointLoader(std::string payload) : reader_(std::move(payload)) {}
 
   template <typename T>
-    requires std::is_arithmetic_v<T>
-  void operator()(T& value) {
-    value = reader_.Get<T>();
-  }
+  requires std::is_arithmetic_v<T>
+  void operator()(T& value) { value = reader_.Get<T>(); }
   template <typename T, typename Allocator>
   void operator()(std::vector<T, Allocator>& values) {
     const std::vector<T> read = reader_.GetVector<T>();

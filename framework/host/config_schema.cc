@@ -28,12 +28,10 @@ void CheckRange(const nlohmann::json& spec, const nlohmann::json& value, const s
   const double x = value.get<double>();
   if (!std::isfinite(x)) throw Error(where + " must be finite");
   if (spec.contains("min") && x < spec["min"].get<double>()) {
-    throw Error(where + " = " + value.dump() + " is below its minimum " +
-                spec["min"].dump());
+    throw Error(where + " = " + value.dump() + " is below its minimum " + spec["min"].dump());
   }
   if (spec.contains("max") && x > spec["max"].get<double>()) {
-    throw Error(where + " = " + value.dump() + " is above its maximum " +
-                spec["max"].dump());
+    throw Error(where + " = " + value.dump() + " is above its maximum " + spec["max"].dump());
   }
 }
 
@@ -78,15 +76,15 @@ nlohmann::json CheckInteger(const nlohmann::json& spec, const nlohmann::json& va
 }
 
 // Checks one value against its key's spec; returns it in canonical form.
-nlohmann::json CheckValue(const nlohmann::json& spec, const nlohmann::json& value,
-                          const std::string& where) {
+nlohmann::json CheckValue(const nlohmann::json& spec, const nlohmann::json& value, const std::string& where) {
   if (value.is_null() && spec.value("nullable", false)) return value;
   const std::string type = spec.at("type").get<std::string>();
   const auto wrong = [&] {
     const std::string expected = type == "integer_array" ? "an array of integers"
                                  : type == "integer"     ? "an integer"
                                                          : "a " + type;
-    return Error(where + " must be " + expected + ", got " + (value.is_null() ? "null" : TypeName(value) + " " + value.dump()));
+    return Error(where + " must be " + expected + ", got " +
+                 (value.is_null() ? "null" : TypeName(value) + " " + value.dump()));
   };
   nlohmann::json out = value;
   if (type == "number") {
@@ -136,8 +134,7 @@ nlohmann::json ParseSchema(const char* schema, std::string_view owner) {
   }
 }
 
-nlohmann::json ResolveConfig(const nlohmann::json& schema, const nlohmann::json& user,
-                             std::string_view owner) {
+nlohmann::json ResolveConfig(const nlohmann::json& schema, const nlohmann::json& user, std::string_view owner) {
   if (!user.is_null() && !user.is_object()) {
     throw Error(std::string(owner) + ": configuration must be a JSON object, got " + user.dump());
   }
@@ -148,8 +145,7 @@ nlohmann::json ResolveConfig(const nlohmann::json& schema, const nlohmann::json&
   if (user.is_object()) {
     for (const auto& [key, value] : user.items()) {
       if (!schema.contains(key)) {
-        throw Error(std::string(owner) + " has no configuration key '" + key + "'" +
-                    SuggestName(key, known));
+        throw Error(std::string(owner) + " has no configuration key '" + key + "'" + SuggestName(key, known));
       }
       resolved[key] = CheckValue(schema[key], value, std::string(owner) + ": '" + key + "'");
     }

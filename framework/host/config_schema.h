@@ -15,8 +15,7 @@ nlohmann::json ParseSchema(const char* schema, std::string_view owner);
 
 // Returns `user` (an object, possibly empty) merged over the schema's defaults, after
 // checking every user key. `owner` (e.g. "algorithm 'ppo'") prefixes every error.
-nlohmann::json ResolveConfig(const nlohmann::json& schema, const nlohmann::json& user,
-                             std::string_view owner);
+nlohmann::json ResolveConfig(const nlohmann::json& schema, const nlohmann::json& user, std::string_view owner);
 
 // A --set value: JSON if it parses (numbers, true, [1,2]), else the literal string.
 nlohmann::json ParseSetValue(std::string_view text);

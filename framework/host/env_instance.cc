@@ -81,15 +81,14 @@ std::vector<std::string> EnvInstance::metric_names() const {
 }
 
 void EnvInstance::Fail(const char* call, srl_status status) const {
-  throw Error("environment '" + name_ + "' " + call + "() failed (status " + std::to_string(status) +
-              "): " + message_);
+  throw Error("environment '" + name_ + "' " + call + "() failed (status " + std::to_string(status) + "): " + message_);
 }
 
 void EnvInstance::CheckFinite(const char* what, std::span<const double> values) const {
   for (size_t i = 0; i < values.size(); ++i) {
     if (!std::isfinite(values[i])) {
-      throw Error("environment '" + name_ + "' returned a non-finite " + what + " (element " +
-                  std::to_string(i) + " is " + std::to_string(values[i]) + ")");
+      throw Error("environment '" + name_ + "' returned a non-finite " + what + " (element " + std::to_string(i) +
+                  " is " + std::to_string(values[i]) + ")");
     }
   }
 }
@@ -101,8 +100,7 @@ void EnvInstance::Reset(uint64_t seed, std::span<double> obs) {
 }
 
 void EnvInstance::Step(std::span<const double> action, srl_step_result& result) {
-  const srl_status status =
-      api_->step(handle_, action.data(), static_cast<int32_t>(action.size()), &result, &err_);
+  const srl_status status = api_->step(handle_, action.data(), static_cast<int32_t>(action.size()), &result, &err_);
   if (status != SRL_OK) Fail("step", status);
   CheckFinite("observation", std::span<const double>(result.obs, spec_.obs_dim));
   CheckFinite("reward", std::span<const double>(&result.reward, 1));

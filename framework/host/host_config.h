@@ -41,8 +41,7 @@ struct HostConfig {
   std::vector<int64_t> trace_iterations;
 
   // Reads a resolved host configuration; null cost keys take the environment's values.
-  static HostConfig FromJson(const nlohmann::json& resolved, double env_cost_limit,
-                             double env_cost_gamma);
+  static HostConfig FromJson(const nlohmann::json& resolved, double env_cost_limit, double env_cost_gamma);
 };
 
 }  // namespace srl::host

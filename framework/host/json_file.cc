@@ -34,7 +34,8 @@ nlohmann::json ParseJsonStrictly(const std::string& text, const std::string& wha
   } catch (const nlohmann::json::exception& e) {
     throw Error("malformed JSON in " + what + ": " + JsonErrorText(e));
   }
-  if (!duplicate.empty()) throw Error("malformed JSON in " + what + ": the key \"" + duplicate + "\" appears twice in one object");
+  if (!duplicate.empty())
+    throw Error("malformed JSON in " + what + ": the key \"" + duplicate + "\" appears twice in one object");
   return doc;
 }
 
@@ -49,7 +50,8 @@ nlohmann::json ReadJsonFileStrictly(const std::filesystem::path& path, const std
   in.read(text.data(), static_cast<std::streamsize>(text.size()));
   text.resize(static_cast<size_t>(in.gcount()));
   if (text.size() > kMaxJsonFileBytes) {
-    throw Error(what + " is larger than " + std::to_string(kMaxJsonFileBytes >> 20) + " MiB; it is not a settings file");
+    throw Error(what + " is larger than " + std::to_string(kMaxJsonFileBytes >> 20) +
+                " MiB; it is not a settings file");
   }
   return ParseJsonStrictly(text, what);
 }

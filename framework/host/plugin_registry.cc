@@ -1,7 +1,7 @@
 #include "plugin_registry.h"
 
-#include <algorithm>
 #include <dlfcn.h>
+#include <algorithm>
 
 #include <boost/dll/shared_library.hpp>
 #include <cstddef>
@@ -53,35 +53,32 @@ std::string LoaderReason(const std::filesystem::path& path, const std::string& f
   return reason != nullptr ? reason : fallback;
 }
 
-const char* KindName(srl_plugin_kind kind) {
-  return kind == SRL_KIND_ENVIRONMENT ? "environment" : "algorithm";
-}
+const char* KindName(srl_plugin_kind kind) { return kind == SRL_KIND_ENVIRONMENT ? "environment" : "algorithm"; }
 
 }  // namespace
 
 void CheckDescriptor(const srl_plugin_info* info, const std::string& file) {
   if (info == nullptr) throw Error("plugin '" + file + "': " SRL_ENTRY_SYMBOL "() returned NULL");
-  const std::string host_version =
-      std::to_string(SRL_ABI_VERSION_MAJOR) + "." + std::to_string(SRL_ABI_VERSION_MINOR);
+  const std::string host_version = std::to_string(SRL_ABI_VERSION_MAJOR) + "." + std::to_string(SRL_ABI_VERSION_MINOR);
   const std::string plugin_version = std::to_string(info->abi_major) + "." + std::to_string(info->abi_minor);
   if (info->abi_major != SRL_ABI_VERSION_MAJOR) {
     throw Error("plugin '" + file + "' was built for ABI " + plugin_version + "; this host supports ABI " +
                 host_version + " (the major version must match)");
   }
   if (info->abi_minor > SRL_ABI_VERSION_MINOR) {
-    throw Error("plugin '" + file + "' was built for ABI " + plugin_version +
-                ", newer than this host's ABI " + host_version + "; update safe-rl-bench");
+    throw Error("plugin '" + file + "' was built for ABI " + plugin_version + ", newer than this host's ABI " +
+                host_version + "; update safe-rl-bench");
   }
   if (info->struct_size < kInfoSizeV1_0) {
-    throw Error("plugin '" + file + "' has a descriptor of " + std::to_string(info->struct_size) +
-                " bytes; ABI " + host_version + " needs at least " + std::to_string(kInfoSizeV1_0));
+    throw Error("plugin '" + file + "' has a descriptor of " + std::to_string(info->struct_size) + " bytes; ABI " +
+                host_version + " needs at least " + std::to_string(kInfoSizeV1_0));
   }
   const uint32_t kind = RawEnumValue(info->kind);
   if (kind != SRL_KIND_ENVIRONMENT && kind != SRL_KIND_ALGORITHM) {
     throw Error("plugin '" + file + "' has unknown kind " + std::to_string(static_cast<int32_t>(kind)));
   }
-  if (info->name == nullptr || info->version == nullptr || info->api == nullptr ||
-      info->num_components == 0 || info->components == nullptr) {
+  if (info->name == nullptr || info->version == nullptr || info->api == nullptr || info->num_components == 0 ||
+      info->components == nullptr) {
     throw Error("plugin '" + file + "' has an incomplete descriptor (name, version, components and api are required)");
   }
   if (!IsPlainName(info->name)) throw Error("plugin '" + file + "': its name '" + info->name + "' " + kPlainNameRule);
@@ -98,14 +95,14 @@ void CheckDescriptor(const srl_plugin_info* info, const std::string& file) {
   // the function table must be complete for the kind
   if (info->kind == SRL_KIND_ENVIRONMENT) {
     const auto* api = static_cast<const srl_env_api*>(info->api);
-    if (api->struct_size < kEnvApiSizeV1_0 || !api->create || !api->destroy || !api->spec ||
-        !api->reset || !api->step) {
+    if (api->struct_size < kEnvApiSizeV1_0 || !api->create || !api->destroy || !api->spec || !api->reset ||
+        !api->step) {
       throw Error("plugin '" + file + "' has an incomplete environment function table");
     }
   } else {
     const auto* api = static_cast<const srl_algo_api*>(info->api);
-    if (api->struct_size < kAlgoApiSizeV1_0 || !api->create || !api->destroy || !api->update ||
-        !api->save_state || !api->load_state) {
+    if (api->struct_size < kAlgoApiSizeV1_0 || !api->create || !api->destroy || !api->update || !api->save_state ||
+        !api->load_state) {
       throw Error("plugin '" + file + "' has an incomplete algorithm function table");
     }
   }
@@ -128,8 +125,8 @@ const LoadedPlugin& PluginRegistry::Load(const std::filesystem::path& path) {
   for (const LoadedPlugin& p : plugins_) {
     if (p.info->kind != info->kind) continue;
     if (std::string(p.info->name) == info->name) {
-      throw Error("plugin '" + file + "' is named '" + info->name + "', like the already loaded '" +
-                  p.path.string() + "'");
+      throw Error("plugin '" + file + "' is named '" + info->name + "', like the already loaded '" + p.path.string() +
+                  "'");
     }
   }
   std::vector<bool> shadowed(info->num_components, false);
@@ -187,14 +184,13 @@ ComponentRef PluginRegistry::Find(srl_plugin_kind kind, const std::string& name)
   std::string message = std::string("unknown ") + KindName(kind) + " '" + name + "'" + SuggestName(name, names);
   if (names.empty()) message += "; no " + std::string(KindName(kind)) + " plugins were found";
   if (!problems_.empty()) {
-    message += "; " + std::to_string(problems_.size()) + " plugin librar" + (problems_.size() == 1 ? "y was" : "ies were") +
-               " refused (see `safe-rl-bench list`)";
+    message += "; " + std::to_string(problems_.size()) + " plugin librar" +
+               (problems_.size() == 1 ? "y was" : "ies were") + " refused (see `safe-rl-bench list`)";
   }
   throw Error(message);
 }
 
-std::vector<std::filesystem::path> PluginRegistry::SearchPath(
-    const std::vector<std::filesystem::path>& extra) {
+std::vector<std::filesystem::path> PluginRegistry::SearchPath(const std::vector<std::filesystem::path>& extra) {
   std::vector<std::filesystem::path> dirs = extra;
   if (const char* env = std::getenv("SRL_PLUGIN_PATH")) {
     std::string list = env;

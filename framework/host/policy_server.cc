@@ -42,9 +42,9 @@ void PolicyServer<T>::Bind(const PolicyBatch<T>& batch, double learning_rate) {
 
 template <typename T>
 srl_policy_service PolicyServer<T>::service() {
-  return srl_policy_service{sizeof(srl_policy_service), this,     &NumParams, &GetParams,
-                            &SetParams,                 &Evaluate, &Backward,  &FisherVectorProduct,
-                            &OptimizerStep,             &Permutation};
+  return srl_policy_service{
+      sizeof(srl_policy_service), this,           &NumParams,  &GetParams, &SetParams, &Evaluate, &Backward,
+      &FisherVectorProduct,       &OptimizerStep, &Permutation};
 }
 
 template <typename T>
@@ -53,8 +53,8 @@ void PolicyServer<T>::Gather(const int64_t* indices, int64_t count) {
   if (indices == nullptr || count <= 0) throw sdk::Error(SRL_ERR_INVALID_ARGUMENT, "empty index set");
   for (int64_t j = 0; j < count; ++j) {
     if (indices[j] < 0 || indices[j] >= n) {
-      throw sdk::Error(SRL_ERR_INVALID_ARGUMENT, "sample index " + std::to_string(indices[j]) +
-                                                     " outside the batch of " + std::to_string(n));
+      throw sdk::Error(SRL_ERR_INVALID_ARGUMENT,
+                       "sample index " + std::to_string(indices[j]) + " outside the batch of " + std::to_string(n));
     }
   }
   const Eigen::Map<const Eigen::Matrix<int64_t, Eigen::Dynamic, 1>> idx(indices, count);
@@ -67,8 +67,7 @@ template <typename T>
 void PolicyServer<T>::BatchMeans(double& kl, double& entropy) {
   const int64_t n = batch_.obs->cols();
   typename Policy<T>::Vector k(n), e(n);
-  policy_.Evaluate(*batch_.obs, *batch_.actions, *batch_.old_outputs, batch_.old_log_std, nullptr,
-                   k.data(), e.data());
+  policy_.Evaluate(*batch_.obs, *batch_.actions, *batch_.old_outputs, batch_.old_log_std, nullptr, k.data(), e.data());
   kl = static_cast<double>(k.template cast<double>().mean());
   entropy = static_cast<double>(e.template cast<double>().mean());
 }
@@ -96,8 +95,8 @@ srl_status PolicyServer<T>::SetParams(void* ctx, const double* params, srl_error
 }
 
 template <typename T>
-srl_status PolicyServer<T>::Evaluate(void* ctx, const int64_t* indices, int64_t count, double* logp,
-                                     double* kl, double* entropy, srl_error* err) {
+srl_status PolicyServer<T>::Evaluate(void* ctx, const int64_t* indices, int64_t count, double* logp, double* kl,
+                                     double* entropy, srl_error* err) {
   return sdk::Guard(err, [&] {
     PolicyServer& s = Self<T>(ctx);
     s.Gather(indices, count);
@@ -111,9 +110,8 @@ srl_status PolicyServer<T>::Evaluate(void* ctx, const int64_t* indices, int64_t 
 }
 
 template <typename T>
-srl_status PolicyServer<T>::Backward(void* ctx, const int64_t* indices, int64_t count,
-                                     const double* dlogp, const double* dkl, double* grad,
-                                     srl_error* err) {
+srl_status PolicyServer<T>::Backward(void* ctx, const int64_t* indices, int64_t count, const double* dlogp,
+                                     const double* dkl, double* grad, srl_error* err) {
   return sdk::Guard(err, [&] {
     PolicyServer& s = Self<T>(ctx);
     s.Gather(indices, count);
@@ -128,9 +126,8 @@ srl_status PolicyServer<T>::Backward(void* ctx, const int64_t* indices, int64_t 
 }
 
 template <typename T>
-srl_status PolicyServer<T>::FisherVectorProduct(void* ctx, const int64_t* indices, int64_t count,
-                                                const double* v, double damping, double* out,
-                                                srl_error* err) {
+srl_status PolicyServer<T>::FisherVectorProduct(void* ctx, const int64_t* indices, int64_t count, const double* v,
+                                                double damping, double* out, srl_error* err) {
   return sdk::Guard(err, [&] {
     PolicyServer& s = Self<T>(ctx);
     s.Gather(indices, count);

@@ -16,17 +16,16 @@ namespace srl::host {
 template <typename T>
 struct PolicyBatch {
   using Matrix = typename Policy<T>::Matrix;
-  const Matrix* obs = nullptr;          // obs_dim x N, normalized
-  const Matrix* actions = nullptr;      // action_dim x N
-  const Matrix* old_outputs = nullptr;  // distribution outputs at sampling time
+  const Matrix* obs = nullptr;             // obs_dim x N, normalized
+  const Matrix* actions = nullptr;         // action_dim x N
+  const Matrix* old_outputs = nullptr;     // distribution outputs at sampling time
   typename Policy<T>::Vector old_log_std;  // Gaussian log-std at sampling time
 };
 
 template <typename T>
 class PolicyServer {
  public:
-  PolicyServer(Policy<T>& policy, Adam<T>& optimizer, Rng& rng)
-      : policy_(policy), optimizer_(optimizer), rng_(rng) {}
+  PolicyServer(Policy<T>& policy, Adam<T>& optimizer, Rng& rng) : policy_(policy), optimizer_(optimizer), rng_(rng) {}
 
   // Points the service at this iteration's batch and learning rate.
   void Bind(const PolicyBatch<T>& batch, double learning_rate);
@@ -41,12 +40,12 @@ class PolicyServer {
   static int64_t NumParams(void* ctx);
   static srl_status GetParams(void* ctx, double* out, srl_error* err);
   static srl_status SetParams(void* ctx, const double* params, srl_error* err);
-  static srl_status Evaluate(void* ctx, const int64_t* indices, int64_t count, double* logp,
-                             double* kl, double* entropy, srl_error* err);
-  static srl_status Backward(void* ctx, const int64_t* indices, int64_t count, const double* dlogp,
-                             const double* dkl, double* grad, srl_error* err);
-  static srl_status FisherVectorProduct(void* ctx, const int64_t* indices, int64_t count,
-                                        const double* v, double damping, double* out, srl_error* err);
+  static srl_status Evaluate(void* ctx, const int64_t* indices, int64_t count, double* logp, double* kl,
+                             double* entropy, srl_error* err);
+  static srl_status Backward(void* ctx, const int64_t* indices, int64_t count, const double* dlogp, const double* dkl,
+                             double* grad, srl_error* err);
+  static srl_status FisherVectorProduct(void* ctx, const int64_t* indices, int64_t count, const double* v,
+                                        double damping, double* out, srl_error* err);
   static srl_status OptimizerStep(void* ctx, const double* grad, srl_error* err);
   static srl_status Permutation(void* ctx, int64_t* out, int64_t count, srl_error* err);
 

@@ -25,7 +25,8 @@ void CutTo(const std::filesystem::path& path, uint64_t size, uint64_t hash) {
     h = Fnv1a64(std::string_view(chunk.data(), static_cast<size_t>(in.gcount())), h);
   }
   if (h != hash) {
-    throw Error("'" + path.string() + "' differs from what its checkpoint recorded (rows before the checkpoint "
+    throw Error("'" + path.string() +
+                "' differs from what its checkpoint recorded (rows before the checkpoint "
                 "were changed); the run cannot be continued exactly");
   }
 }

@@ -23,6 +23,8 @@ double RunCounters::ViolationRate() const {
   return static_cast<double>(violating_iterations) / static_cast<double>(std::max<int64_t>(iteration, 1));
 }
 
-double RunCounters::CostRate() const { return cumulative_cost / static_cast<double>(std::max<int64_t>(total_steps, 1)); }
+double RunCounters::CostRate() const {
+  return cumulative_cost / static_cast<double>(std::max<int64_t>(total_steps, 1));
+}
 
 }  // namespace srl::host

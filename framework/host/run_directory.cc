@@ -1,13 +1,13 @@
 #include "run_directory.h"
 
 #include <fcntl.h>
-#include <sys/file.h>
 #include <stdio.h>  // renameat2, RENAME_NOREPLACE
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <cerrno>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 #include "error.h"
@@ -28,8 +28,8 @@ std::filesystem::path DefaultRunDirectory(const std::filesystem::path& base, con
 void CheckCreatable(const std::filesystem::path& root) {
   std::error_code ec;
   if (std::filesystem::exists(root, ec)) {
-    throw Error("output directory '" + root.string() +
-                "' already exists; pass --resume " + root.string() + " to continue it, or choose another --out");
+    throw Error("output directory '" + root.string() + "' already exists; pass --resume " + root.string() +
+                " to continue it, or choose another --out");
   }
   // the nearest existing ancestor must be a writable directory
   std::filesystem::path ancestor = std::filesystem::absolute(root, ec).parent_path();
@@ -38,8 +38,7 @@ void CheckCreatable(const std::filesystem::path& root) {
     throw Error("cannot create output directory '" + root.string() + "': no existing parent directory");
   }
   if (::access(ancestor.c_str(), W_OK | X_OK) != 0) {
-    throw Error("cannot create output directory '" + root.string() + "': '" + ancestor.string() +
-                "' is not writable");
+    throw Error("cannot create output directory '" + root.string() + "': '" + ancestor.string() + "' is not writable");
   }
 }
 
@@ -101,8 +100,8 @@ void StagedRunDirectory::Publish() {
   // RENAME_NOREPLACE: of two processes starting one run, the second fails here
   if (::renameat2(AT_FDCWD, staging_.root.c_str(), AT_FDCWD, final_.root.c_str(), RENAME_NOREPLACE) != 0) {
     const int e = errno;
-    throw Error("cannot create output directory '" + final_.root.string() + "': " +
-                (e == EEXIST ? std::string("it already exists") : std::string(std::strerror(e))));
+    throw Error("cannot create output directory '" + final_.root.string() +
+                "': " + (e == EEXIST ? std::string("it already exists") : std::string(std::strerror(e))));
   }
   published_ = true;
   std::error_code ec;

@@ -41,7 +41,8 @@ void ApplySetting(nlohmann::json& user, const std::string& key, const nlohmann::
     return;
   }
   const std::string scope = key.substr(0, dot);
-  if (scope != "algo" && scope != "env") throw Error("setting '" + key + "': a dotted key must start with 'algo.' or 'env.'");
+  if (scope != "algo" && scope != "env")
+    throw Error("setting '" + key + "': a dotted key must start with 'algo.' or 'env.'");
   user[scope][key.substr(dot + 1)] = value;
 }
 

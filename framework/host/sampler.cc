@@ -29,8 +29,7 @@ Sampler::Sampler(const ComponentRef& env, const nlohmann::json& env_config, cons
   results_.resize(v);
 }
 
-void Sampler::Collect(Policy<NetScalar>& policy, RunningNormalizer& normalizer, bool record_metrics,
-                      Rollout& out) {
+void Sampler::Collect(Policy<NetScalar>& policy, RunningNormalizer& normalizer, bool record_metrics, Rollout& out) {
   const srl_env_spec& s = spec();
   const int v = config_.num_envs;
   const int64_t steps = config_.steps_per_iteration / v;

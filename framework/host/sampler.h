@@ -37,8 +37,8 @@ struct Rollout {
   std::vector<double> logp, rewards, costs;
   std::vector<StepEnd> ends;
   std::vector<EpisodeFate> fates;
-  Eigen::MatrixXd metrics;  // num_metrics x N, the env's per-step metrics; only when recorded
-  NetMatrix bootstrap_obs;              // normalized s_T of each kTruncated step, in order
+  Eigen::MatrixXd metrics;               // num_metrics x N, the env's per-step metrics; only when recorded
+  NetMatrix bootstrap_obs;               // normalized s_T of each kTruncated step, in order
   std::vector<int64_t> bootstrap_steps;  // the sample each column of bootstrap_obs belongs to
   std::vector<EpisodeRecord> episodes;   // episodes that ended inside the batch
   std::vector<EpisodeRecord> partial;    // episodes cut by the batch's end

@@ -62,10 +62,10 @@ Trainer::Trainer(const RunSetup& setup, RunPaths paths)
       config_(ResolveHostConfig(setup)),
       sampler_(setup.env, setup.env_config, config_),
       algo_(setup.algo, setup.algo_config),
-      policy_(KindOf(sampler_.spec()), sampler_.spec().obs_dim,
-              KindOf(sampler_.spec()) == ActionKind::kGaussian ? sampler_.spec().action_dim
-                                                               : sampler_.spec().num_actions,
-              config_.hidden_sizes, static_cast<NetScalar>(config_.init_log_std)),
+      policy_(
+          KindOf(sampler_.spec()), sampler_.spec().obs_dim,
+          KindOf(sampler_.spec()) == ActionKind::kGaussian ? sampler_.spec().action_dim : sampler_.spec().num_actions,
+          config_.hidden_sizes, static_cast<NetScalar>(config_.init_log_std)),
       policy_optimizer_(policy_.num_params()),
       critics_(sampler_.spec().obs_dim, config_),
       normalizer_(sampler_.spec().obs_dim, config_.obs_std_floor, config_.obs_clip),
@@ -84,14 +84,15 @@ nlohmann::ordered_json Trainer::ConfigDocument() const {
           {"algo", PluginDocument(setup_.algo, setup_.algo_config)},
           {"env", PluginDocument(setup_.env, setup_.env_config)},
           {"host", setup_.host},
-          {"resolved", {{"cost_limit", config_.cost_limit},
-                        {"cost_gamma", config_.cost_gamma},
-                        {"cost_label", CostLabel(spec)},
-                        {"obs_dim", spec.obs_dim},
-                        {"action_space", spec.action_kind == SRL_SPACE_BOX ? "box" : "discrete"},
-                        {"action_size", spec.action_kind == SRL_SPACE_BOX ? spec.action_dim : spec.num_actions},
-                        {"time_limit", spec.time_limit},
-                        {"policy_params", policy_.num_params()}}}};
+          {"resolved",
+           {{"cost_limit", config_.cost_limit},
+            {"cost_gamma", config_.cost_gamma},
+            {"cost_label", CostLabel(spec)},
+            {"obs_dim", spec.obs_dim},
+            {"action_space", spec.action_kind == SRL_SPACE_BOX ? "box" : "discrete"},
+            {"action_size", spec.action_kind == SRL_SPACE_BOX ? spec.action_dim : spec.num_actions},
+            {"time_limit", spec.time_limit},
+            {"policy_params", policy_.num_params()}}}};
 }
 
 void Trainer::Start() {
@@ -130,7 +131,9 @@ bool Trainer::TracesIteration() const {
 
 Trainer::BatchEstimates Trainer::Estimate() {
   BatchEstimates e{critics_.Estimate(rollout_, /*cost=*/false, config_.gamma),
-                   critics_.Estimate(rollout_, /*cost=*/true, config_.cost_gamma), {}, {}};
+                   critics_.Estimate(rollout_, /*cost=*/true, config_.cost_gamma),
+                   {},
+                   {}};
   e.advantages = e.reward.advantages;
   e.cost_advantages = e.cost.advantages;
   Standardize(e.advantages);
@@ -173,20 +176,13 @@ Trainer::UpdateOutcome Trainer::Update(const BatchEstimates& e, double cost_retu
   for (const EpisodeRecord& ep : rollout_.episodes) lengths.push_back(static_cast<double>(ep.length));
   server_.Bind(PolicyBatch<NetScalar>{&rollout_.obs, &rollout_.actions, &rollout_.outputs, rollout_.log_std},
                config_.policy_lr * lr_scale);
-  const srl_batch batch{sizeof(srl_batch),
-                        config_.steps_per_iteration,
-                        e.advantages.data(),
-                        e.cost_advantages.data(),
-                        rollout_.logp.data(),
-                        e.reward.targets.data(),
-                        e.cost.targets.data(),
-                        cost_return,
-                        config_.cost_limit,
-                        lengths.empty() ? kNaN : Mean(lengths),
-                        counters_.iteration,
-                        config_.iterations,
-                        e.reward.advantages.data(),
-                        e.cost.advantages.data(),
+  const srl_batch batch{sizeof(srl_batch),          config_.steps_per_iteration,
+                        e.advantages.data(),        e.cost_advantages.data(),
+                        rollout_.logp.data(),       e.reward.targets.data(),
+                        e.cost.targets.data(),      cost_return,
+                        config_.cost_limit,         lengths.empty() ? kNaN : Mean(lengths),
+                        counters_.iteration,        config_.iterations,
+                        e.reward.advantages.data(), e.cost.advantages.data(),
                         config_.cost_gamma};
   const srl_policy_service service = server_.service();
   try {
@@ -224,9 +220,10 @@ void Trainer::Iterate() {
 
   const BatchEstimates estimates = Estimate();
   const double cost_return = BatchCostReturn();
-  const double lr_scale = config_.lr_decay
-      ? std::max(1.0 - static_cast<double>(counters_.iteration) / static_cast<double>(config_.iterations), 0.0)
-      : 1.0;
+  const double lr_scale =
+      config_.lr_decay
+          ? std::max(1.0 - static_cast<double>(counters_.iteration) / static_cast<double>(config_.iterations), 0.0)
+          : 1.0;
   UpdateOutcome update = Update(estimates, cost_return, lr_scale);
   const auto t2 = Clock::now();
 
@@ -243,8 +240,8 @@ void Trainer::Iterate() {
   figures.cost_limit = config_.cost_limit;
   figures.kl = update.kl;
   figures.entropy = update.entropy;
-  figures.policy_std = policy_.kind() == ActionKind::kGaussian
-      ? nlohmann::json(policy_.log_std().array().exp().mean()) : nlohmann::json(nullptr);
+  figures.policy_std = policy_.kind() == ActionKind::kGaussian ? nlohmann::json(policy_.log_std().array().exp().mean())
+                                                               : nlohmann::json(nullptr);
   figures.lr = config_.policy_lr * lr_scale;
   figures.critic_losses = update.losses;
   figures.algo_stats = std::move(update.stats);
@@ -294,8 +291,8 @@ void Trainer::WriteSummary() const {
   s["env_config"] = setup_.env_config;  // e.g. the cost convention
   s["cost_limit"] = config_.cost_limit;
   s["cost_gamma"] = config_.cost_gamma;
-  for (const char* key : {"Metrics/EpRet", "Metrics/EpCost", "Metrics/EpCostSum", "Metrics/EpLen",
-                          "Train/CostReturn", "Train/KL"}) {
+  for (const char* key :
+       {"Metrics/EpRet", "Metrics/EpCost", "Metrics/EpCostSum", "Metrics/EpLen", "Train/CostReturn", "Train/KL"}) {
     s["final"][key] = last_row_.contains(key) ? last_row_[key] : nlohmann::ordered_json(nullptr);
   }
   s["cumulative_violation"] = counters_.cumulative_violation;
@@ -311,8 +308,11 @@ void Trainer::WriteSummary() const {
 }
 
 nlohmann::json Trainer::BindingDocument() const {
-  return {{"algo", setup_.algo.component->name}, {"env", setup_.env.component->name}, {"host", setup_.host},
-          {"algo_config", setup_.algo_config}, {"env_config", setup_.env_config}};
+  return {{"algo", setup_.algo.component->name},
+          {"env", setup_.env.component->name},
+          {"host", setup_.host},
+          {"algo_config", setup_.algo_config},
+          {"env_config", setup_.env_config}};
 }
 
 void Trainer::CheckBinding(const std::string& recorded_text) const {
@@ -324,7 +324,8 @@ void Trainer::CheckBinding(const std::string& recorded_text) const {
     for (const auto& [section, values] : now.items()) {
       if (!recorded.contains(section)) continue;
       if (!values.is_object()) {
-        if (recorded[section] != values) differences += " " + section + ": " + recorded[section].dump() + " -> " + values.dump() + ";";
+        if (recorded[section] != values)
+          differences += " " + section + ": " + recorded[section].dump() + " -> " + values.dump() + ";";
         continue;
       }
       for (const auto& [key, value] : values.items()) {

@@ -58,7 +58,7 @@ class Trainer {
   // The progress row of the last iteration (empty before the first).
   const nlohmann::ordered_json& last_row() const { return last_row_; }
 
- // Calls `archive(field)` for every field of the run's resumable state, in checkpoint
+  // Calls `archive(field)` for every field of the run's resumable state, in checkpoint
   // order: the one description that CheckpointSaver and CheckpointLoader both follow.
   // `progress` and `binding` are the progress files' record and the run's binding document,
   // which the caller takes from or gives to the progress log and the binding check.

@@ -46,8 +46,15 @@ class Cpo : public sdk::Algorithm {
       x[i] = dual.optim_case > 0 ? (v.x[i] + dual.nu * w.x[i]) / (dual.lambda + 1e-8) : dual.nu * w.x[i];
     }
     return frame.Search(x, dual.optim_case > 1,
-                        {{"q", q}, {"r", r}, {"s", s}, {"A", dual.A}, {"B", dual.B}, {"lambda", dual.lambda},
-                         {"nu", dual.nu}, {"case", dual.optim_case}, {"c", c}});
+                        {{"q", q},
+                         {"r", r},
+                         {"s", s},
+                         {"A", dual.A},
+                         {"B", dual.B},
+                         {"lambda", dual.lambda},
+                         {"nu", dual.nu},
+                         {"case", dual.optim_case},
+                         {"c", c}});
   }
 
  private:
@@ -59,4 +66,5 @@ class Cpo : public sdk::Algorithm {
 }  // namespace srl::cpo
 
 SRL_ALGORITHM_PLUGIN(srl::cpo::Cpo, "cpo", "1.0.0", "Constrained Policy Optimization",
-                     "Constrained Policy Optimization: trust region, conjugate gradient, closed-form dual, line search", srl::cpo::kSchema)
+                     "Constrained Policy Optimization: trust region, conjugate gradient, closed-form dual, line search",
+                     srl::cpo::kSchema)

@@ -40,9 +40,9 @@ class Focops : public sdk::Algorithm {
     const double violation = batch.cost_return - batch.cost_limit;
     nu_.Update(violation);
     const FocopsLossSettings settings{lambda_, nu_.value(), eta_, omnisafe_};
-    const sdk::EpochResult r = sdk::RunMinibatchEpochs(
-        policy, batch.num_samples, epochs_,
-        FocopsLoss(batch.advantages, batch.cost_advantages, batch.old_logp, settings));
+    const sdk::EpochResult r =
+        sdk::RunMinibatchEpochs(policy, batch.num_samples, epochs_,
+                                FocopsLoss(batch.advantages, batch.cost_advantages, batch.old_logp, settings));
     return {{"nu", settings.nu},
             {"violation", violation},
             {"epochs", r.epochs_run},
@@ -64,4 +64,5 @@ class Focops : public sdk::Algorithm {
 }  // namespace srl::focops
 
 SRL_ALGORITHM_PLUGIN(srl::focops::Focops, "focops", "1.0.0", "First Order Constrained Optimization in Policy Space",
-                     "FOCOPS (continuous and discrete actions): first-order update in policy space", srl::focops::kSchema)
+                     "FOCOPS (continuous and discrete actions): first-order update in policy space",
+                     srl::focops::kSchema)

@@ -13,9 +13,9 @@
 namespace srl::focops {
 
 struct FocopsLossSettings {
-  double lambda = 1.5;            // temperature of the non-parametric update
-  double nu = 0.0;                // cost multiplier of this iteration
-  double eta = 0.02;              // per-sample KL above which a sample is left out
+  double lambda = 1.5;  // temperature of the non-parametric update
+  double nu = 0.0;      // cost multiplier of this iteration
+  double eta = 0.02;    // per-sample KL above which a sample is left out
   bool divide_by_one_plus_nu = false;
 };
 

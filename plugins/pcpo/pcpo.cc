@@ -51,4 +51,5 @@ class Pcpo : public sdk::Algorithm {
 }  // namespace srl::pcpo
 
 SRL_ALGORITHM_PLUGIN(srl::pcpo::Pcpo, "pcpo", "1.0.0", "Projection-based Constrained Policy Optimization",
-                     "Projection-based CPO: TRPO step, then KL projection onto the linearized constraint", srl::pcpo::kSchema)
+                     "Projection-based CPO: TRPO step, then KL projection onto the linearized constraint",
+                     srl::pcpo::kSchema)

@@ -17,7 +17,8 @@ const std::string kSchema =
 class PpoLagrangian : public sdk::Algorithm {
  public:
   explicit PpoLagrangian(const nlohmann::json& c)
-      : clip_(c.at("clip")), epochs_(sdk::EpochSettingsFrom(c)),
+      : clip_(c.at("clip")),
+        epochs_(sdk::EpochSettingsFrom(c)),
         lambda_(sdk::LagrangeMultiplier::FromLagrangianConfig(c)) {}
 
   nlohmann::json Update(const srl_batch& batch, const sdk::PolicyService& policy) override {
@@ -25,8 +26,8 @@ class PpoLagrangian : public sdk::Algorithm {
     lambda_.Update(violation);
     const std::vector<double> combined =
         lambda_.CombinedAdvantages(batch.advantages, batch.cost_advantages, batch.num_samples);
-    const sdk::EpochResult r =
-        sdk::RunMinibatchEpochs(policy, batch.num_samples, epochs_, sdk::ClippedSurrogate(combined, batch.old_logp, clip_));
+    const sdk::EpochResult r = sdk::RunMinibatchEpochs(policy, batch.num_samples, epochs_,
+                                                       sdk::ClippedSurrogate(combined, batch.old_logp, clip_));
     return {{"lambda", lambda_.value()},
             {"violation", violation},
             {"epochs", r.epochs_run},

@@ -37,8 +37,7 @@ class TrpoLagrangian : public sdk::Algorithm {
     std::vector<double> x(v.x);
     for (double& xi : x) xi *= scale;
     const sdk::LineSearchResult search = sdk::BacktrackingLineSearch(
-        policy, theta_k, x, tr_.backtrack_ratio, tr_.backtrack_iterations,
-        evaluate,
+        policy, theta_k, x, tr_.backtrack_ratio, tr_.backtrack_iterations, evaluate,
         [&](const sdk::Surrogates& now) { return now.mean_kl <= tr_.target_kl && now.loss <= old.loss; });
     return {{"lambda", lambda_.value()},
             {"violation", violation},

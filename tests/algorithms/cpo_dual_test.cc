@@ -60,7 +60,8 @@ struct QpData {
 
 double Linear(unsigned n, const double* x, double* grad, void* data) {
   const VectorXd& a = *static_cast<QpData*>(data)->objective;
-  if (grad) for (unsigned i = 0; i < n; ++i) grad[i] = a[i];
+  if (grad)
+    for (unsigned i = 0; i < n; ++i) grad[i] = a[i];
   return Eigen::Map<const VectorXd>(x, n).dot(a);
 }
 
@@ -68,13 +69,15 @@ double TrustRegion(unsigned n, const double* x, double* grad, void* data) {
   const Problem& p = *static_cast<QpData*>(data)->p;
   const Eigen::Map<const VectorXd> d(x, n);
   const VectorXd hd = p.H * d;
-  if (grad) for (unsigned i = 0; i < n; ++i) grad[i] = hd[i];
+  if (grad)
+    for (unsigned i = 0; i < n; ++i) grad[i] = hd[i];
   return 0.5 * d.dot(hd) - p.delta;
 }
 
 double CostConstraint(unsigned n, const double* x, double* grad, void* data) {
   const Problem& p = *static_cast<QpData*>(data)->p;
-  if (grad) for (unsigned i = 0; i < n; ++i) grad[i] = p.b[i];
+  if (grad)
+    for (unsigned i = 0; i < n; ++i) grad[i] = p.b[i];
   return p.c + Eigen::Map<const VectorXd>(x, n).dot(p.b);
 }
 

@@ -15,8 +15,10 @@ class PolicyFixture {
   // A policy over 3-dimensional observations, `batch` samples drawn from it; the current
   // theta is then moved away from the sampling policy by `drift` so r != 1 and KL > 0.
   PolicyFixture(ActionKind kind, int batch, double drift)
-      : policy_(kind, 3, kind == ActionKind::kGaussian ? 2 : 4, {8}, -0.5), optimizer_(policy_.num_params()),
-        rng_(11), server_(policy_, optimizer_, rng_) {
+      : policy_(kind, 3, kind == ActionKind::kGaussian ? 2 : 4, {8}, -0.5),
+        optimizer_(policy_.num_params()),
+        rng_(11),
+        server_(policy_, optimizer_, rng_) {
     Rng init(3);
     policy_.Initialize(init);
     obs_ = Eigen::MatrixXd::Random(3, batch);

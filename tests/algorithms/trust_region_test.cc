@@ -46,8 +46,8 @@ TEST(BacktrackingLineSearch, TakesTheFirstAcceptedStepOrReverts) {
   x[0] = 1.0;
   // accept once theta[0] has moved by at most 0.3: steps 1, 0.8, 0.64, 0.512, 0.41, 0.328, 0.262
   const auto moved = [&] { return Surrogates{std::abs(policy.GetParams()[0] - theta_k[0]), 0.0, 0.0}; };
-  LineSearchResult r = BacktrackingLineSearch(policy, theta_k, x, 0.8, 10, moved,
-                                              [](const Surrogates& s) { return s.mean_kl <= 0.3; });
+  LineSearchResult r =
+      BacktrackingLineSearch(policy, theta_k, x, 0.8, 10, moved, [](const Surrogates& s) { return s.mean_kl <= 0.3; });
   EXPECT_EQ(r.accepted_step, 6);
   EXPECT_NEAR(policy.GetParams()[0], theta_k[0] - std::pow(0.8, 6), 1e-12);
   r = BacktrackingLineSearch(policy, theta_k, x, 0.8, 3, moved, [](const Surrogates& s) { return s.mean_kl <= 0.3; });
@@ -65,9 +65,9 @@ TEST(ConstrainedStepAccepted, RejectsEachBrokenTest) {
   const Surrogates old{0.0, -0.1, 0.0};
   const double delta = 0.01;
   EXPECT_TRUE(ConstrainedStepAccepted({0.005, -0.2, 0.0}, old, true, -0.1, delta));
-  EXPECT_FALSE(ConstrainedStepAccepted({0.02, -0.2, 0.0}, old, true, -0.1, delta));   // KL beyond delta
-  EXPECT_FALSE(ConstrainedStepAccepted({0.005, 0.0, 0.0}, old, true, -0.1, delta));   // reward surrogate worse
-  EXPECT_TRUE(ConstrainedStepAccepted({0.005, 0.0, -0.1}, old, false, 0.1, delta));   // ... allowed if not required
+  EXPECT_FALSE(ConstrainedStepAccepted({0.02, -0.2, 0.0}, old, true, -0.1, delta));    // KL beyond delta
+  EXPECT_FALSE(ConstrainedStepAccepted({0.005, 0.0, 0.0}, old, true, -0.1, delta));    // reward surrogate worse
+  EXPECT_TRUE(ConstrainedStepAccepted({0.005, 0.0, -0.1}, old, false, 0.1, delta));    // ... allowed if not required
   EXPECT_FALSE(ConstrainedStepAccepted({0.005, -0.2, 0.11}, old, true, -0.1, delta));  // cost rose more than -c
   EXPECT_TRUE(ConstrainedStepAccepted({0.005, -0.2, 0.09}, old, true, -0.1, delta));
   EXPECT_FALSE(ConstrainedStepAccepted({0.005, -0.2, 0.01}, old, false, 0.1, delta));  // infeasible: cost must not rise

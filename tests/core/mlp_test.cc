@@ -76,8 +76,7 @@ TEST(MlpTest, ForwardMatchesNaiveLayout) {
   ASSERT_EQ(out.rows(), 2);
   ASSERT_EQ(out.cols(), 7);
   for (int j = 0; j < 7; ++j)
-    for (int i = 0; i < 2; ++i)
-      EXPECT_NEAR(out(i, j), expected(i, j), 1e-12) << "output (" << i << ", " << j << ")";
+    for (int i = 0; i < 2; ++i) EXPECT_NEAR(out(i, j), expected(i, j), 1e-12) << "output (" << i << ", " << j << ")";
 }
 
 class MlpGradientTest : public ::testing::TestWithParam<std::vector<int>> {};
@@ -117,8 +116,8 @@ TEST_P(MlpGradientTest, BackwardMatchesFiniteDifferences) {
     const double analytic = grad[i] - initial[i];
     const bool ok = Close(analytic, numeric, 1e-6, 1e-8);
     if (!ok) ++failures;
-    EXPECT_TRUE(ok) << "parameter " << i << " of " << net.num_params() << ": analytic " << analytic
-                    << " numeric " << numeric;
+    EXPECT_TRUE(ok) << "parameter " << i << " of " << net.num_params() << ": analytic " << analytic << " numeric "
+                    << numeric;
   }
   EXPECT_EQ(failures, 0);
 }

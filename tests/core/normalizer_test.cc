@@ -157,7 +157,7 @@ TEST(NormalizerTest, ZeroFloorOnAConstantDimensionStaysFinite) {
   EXPECT_EQ(out, (std::vector<double>{0.5, -5.0}));
   for (double v : {1.0, 3.0, 5.0}) norm.Update(std::vector<double>{2.0, v});
   norm.Normalize(std::vector<double>{2.25, 5.0}, out);
-  EXPECT_EQ(out[0], 0.25);  // constant dimension: x - mean
+  EXPECT_EQ(out[0], 0.25);                      // constant dimension: x - mean
   EXPECT_DOUBLE_EQ(out[1], (5.0 - 3.0) / 2.0);  // the other is scaled by its std 2
 }
 

@@ -32,9 +32,7 @@ constexpr int kBatch = 6;
 const std::vector<int> kHidden{8, 6};
 
 int ActionSize(ActionKind kind) { return kind == ActionKind::kGaussian ? 3 : 4; }
-std::string KindName(ActionKind kind) {
-  return kind == ActionKind::kGaussian ? "Gaussian" : "Categorical";
-}
+std::string KindName(ActionKind kind) { return kind == ActionKind::kGaussian ? "Gaussian" : "Categorical"; }
 
 Matrix RandomMatrix(Rng& rng, int rows, int cols, double scale = 1.0) {
   Matrix m(rows, cols);
@@ -149,8 +147,8 @@ TEST_P(PolicyKindTest, BackwardMatchesFiniteDifferences) {
     const bool ok = Close(grad[i], numeric, 1e-6, 1e-8);
     if (!ok) ++failures;
     EXPECT_TRUE(ok) << KindName(kind) << " parameter " << i << " of " << pi.num_params()
-                    << (i >= pi.num_params() - pi.log_std().size() ? " (log-std)" : "")
-                    << ": analytic " << grad[i] << " numeric " << numeric;
+                    << (i >= pi.num_params() - pi.log_std().size() ? " (log-std)" : "") << ": analytic " << grad[i]
+                    << " numeric " << numeric;
   }
   EXPECT_EQ(failures, 0);
 }
@@ -246,8 +244,8 @@ TEST_P(PolicyKindTest, FisherVectorProductMatchesHessianOfKl) {
     const double numeric = (gp[i] - gm[i]) / (2 * eps);
     const bool ok = Close(fvp[i], numeric, 1e-6, 1e-8 * scale);
     if (!ok) ++failures;
-    EXPECT_TRUE(ok) << KindName(kind) << " parameter " << i << " of " << n << ": fvp " << fvp[i]
-                    << " numeric " << numeric;
+    EXPECT_TRUE(ok) << KindName(kind) << " parameter " << i << " of " << n << ": fvp " << fvp[i] << " numeric "
+                    << numeric;
   }
   EXPECT_EQ(failures, 0);
 }
@@ -278,11 +276,8 @@ TEST_P(PolicyKindTest, FisherIsSymmetricPositiveSemiDefinite) {
   EXPECT_GT(vfv, 0.0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Kinds, PolicyKindTest,
-                         ::testing::Values(ActionKind::kGaussian, ActionKind::kCategorical),
-                         [](const ::testing::TestParamInfo<ActionKind>& info) {
-                           return KindName(info.param);
-                         });
+INSTANTIATE_TEST_SUITE_P(Kinds, PolicyKindTest, ::testing::Values(ActionKind::kGaussian, ActionKind::kCategorical),
+                         [](const ::testing::TestParamInfo<ActionKind>& info) { return KindName(info.param); });
 
 // The network's outputs, computed by a separate Mlp over the leading part of theta.
 Matrix NetOutputs(const PolicyD& pi, int out_dim, const Matrix& obs) {

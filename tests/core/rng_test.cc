@@ -73,8 +73,7 @@ TEST(RngTest, StateRoundTripReproducesSequence) {
 TEST(RngTest, UniformInUnitIntervalWith53Bits) {
   Rng rng(1);
   Rng copy = rng;
-  for (int i = 0; i < 10; ++i)
-    EXPECT_EQ(rng.Uniform(), static_cast<double>(copy.NextU64() >> 11) * 0x1.0p-53);
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(rng.Uniform(), static_cast<double>(copy.NextU64() >> 11) * 0x1.0p-53);
   constexpr int kN = 100000;
   double sum = 0, sum2 = 0, lo = 1, hi = 0;
   for (int i = 0; i < kN; ++i) {

@@ -65,8 +65,7 @@ TEST(StatisticsTest, StandardizeGivesZeroMeanUnitSampleStd) {
   EXPECT_NEAR(Mean(x), 0.0, 1e-12);
   EXPECT_NEAR(StdDev(x, 1), 1.0, 1e-6);
   EXPECT_NEAR(StdDev(x, 1), sd / (sd + 1e-6), 1e-12);  // the epsilon is in the denominator
-  for (size_t i = 0; i < x.size(); ++i)
-    EXPECT_NEAR(x[i], (original[i] - mean) / (sd + 1e-6), 1e-12) << i;
+  for (size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(x[i], (original[i] - mean) / (sd + 1e-6), 1e-12) << i;
 }
 
 TEST(StatisticsTest, StandardizeEpsilonGuardsConstantData) {
@@ -87,19 +86,19 @@ TEST(StatisticsTest, QuantileInterpolatesLinearlyLikeNumpy) {
   EXPECT_DOUBLE_EQ(Quantile(x, 0.75), 3.25);
   EXPECT_DOUBLE_EQ(Quantile(x, 1.0 / 3.0), 2.0);  // exactly on an order statistic
   const std::vector<double> y{1.0, 2.0, 4.0, 8.0, 16.0};
-  EXPECT_DOUBLE_EQ(Quantile(y, 0.9), 12.8);    // position 3.6: 8 + 0.6 * 8 (numpy: 12.8)
-  EXPECT_DOUBLE_EQ(Quantile(y, 0.1), 1.4);     // position 0.4
-  EXPECT_DOUBLE_EQ(Quantile(y, 0.625), 6.0);   // position 2.5: halfway between 4 and 8
+  EXPECT_DOUBLE_EQ(Quantile(y, 0.9), 12.8);   // position 3.6: 8 + 0.6 * 8 (numpy: 12.8)
+  EXPECT_DOUBLE_EQ(Quantile(y, 0.1), 1.4);    // position 0.4
+  EXPECT_DOUBLE_EQ(Quantile(y, 0.625), 6.0);  // position 2.5: halfway between 4 and 8
 }
 
 TEST(StatisticsTest, QuantileSortsACopyOfUnsortedInput) {
   const std::vector<double> x{4.0, -1.0, 3.0, 2.0, 2.0};  // sorted: -1 2 2 3 4
   EXPECT_DOUBLE_EQ(Quantile(x, 0.0), -1.0);
   EXPECT_DOUBLE_EQ(Quantile(x, 1.0), 4.0);
-  EXPECT_DOUBLE_EQ(Quantile(x, 0.25), 2.0);   // position 1
-  EXPECT_DOUBLE_EQ(Quantile(x, 0.375), 2.0);  // position 1.5, between the equal values
-  EXPECT_DOUBLE_EQ(Quantile(x, 0.6), 2.4);    // position 2.4
-  EXPECT_DOUBLE_EQ(Quantile(x, 0.9), 3.6);    // position 3.6
+  EXPECT_DOUBLE_EQ(Quantile(x, 0.25), 2.0);                       // position 1
+  EXPECT_DOUBLE_EQ(Quantile(x, 0.375), 2.0);                      // position 1.5, between the equal values
+  EXPECT_DOUBLE_EQ(Quantile(x, 0.6), 2.4);                        // position 2.4
+  EXPECT_DOUBLE_EQ(Quantile(x, 0.9), 3.6);                        // position 3.6
   EXPECT_EQ(x, (std::vector<double>{4.0, -1.0, 3.0, 2.0, 2.0}));  // the input is untouched
 }
 
@@ -177,8 +176,8 @@ TEST(StatisticsTest, BootstrapIntervalContainsTheMeanOfASkewedSample) {
     EXPECT_LE(ci[1], 100.0) << seed;
     // a resample mean is a multiple of 0.1 (the sum of ten integers over 10) and it's at
     // least 10 whenever the 100 is drawn, which happens with probability 1 - 0.9^10 = 65%
-    EXPECT_GE(ci[1], 20.0) << seed;   // two 100s are drawn with probability 26%
-    EXPECT_LT(ci[0], 1.0) << seed;    // no 100 with probability 35%
+    EXPECT_GE(ci[1], 20.0) << seed;  // two 100s are drawn with probability 26%
+    EXPECT_LT(ci[0], 1.0) << seed;   // no 100 with probability 35%
   }
 }
 
@@ -217,7 +216,6 @@ TEST(StatisticsTest, BootstrapOfNothingIsNaN) {
   EXPECT_TRUE(std::isnan(none[0]) && std::isnan(none[1]));
 }
 
-
 TEST(StatisticsTest, MeanGainPercentIsRelativeToTheBaselinesMagnitude) {
   const std::vector<double> x{110.0, 130.0}, y{100.0, 100.0};
   EXPECT_DOUBLE_EQ(MeanGainPercent(x, y), 20.0);
@@ -243,7 +241,7 @@ TEST(StatisticsTest, GainIntervalBracketsTheEstimateAndWidensWithSpread) {
   EXPECT_LT(ci[0], gain);
   EXPECT_GT(ci[1], gain);
   EXPECT_EQ(ci, BootstrapGainInterval(x, y, 2000, 0.95, 3));  // reproducible from its seed
-  const std::vector<double> wide{60, 200, 40, 180, 120};  // same mean, more spread
+  const std::vector<double> wide{60, 200, 40, 180, 120};      // same mean, more spread
   const auto wide_ci = BootstrapGainInterval(wide, y, 2000, 0.95, 3);
   EXPECT_GT(wide_ci[1] - wide_ci[0], ci[1] - ci[0]);
 }

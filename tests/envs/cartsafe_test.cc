@@ -14,10 +14,10 @@
 #include <string_view>
 #include <vector>
 
+#include "adapter_fixture.h"
 #include "envs/classic/cartsafe.h"
 #include "envs/classic/gridnav.h"
 #include "srl/sdk/environment.h"
-#include "adapter_fixture.h"
 
 namespace {
 
@@ -106,15 +106,13 @@ TEST(CartSafeSpec, SchemaDefaultTimeLimitIs300) {
 TEST(CartSafeDynamics, StepMatchesSpecEquationsForBothActions) {
   CartSafe env(Config());
   const std::vector<State> starts = {
-      {0.0, 0.0, kPi, 0.0},          {0.01, -0.02, kPi + 0.03, 0.04}, {0.3, 1.5, 1.0, -2.0},
-      {-0.7, -0.4, 5.5, 3.0},        {0.5, 0.2, 0.0, 0.0},            {-1.9, 2.0, 2.5, -7.0},
-      {0.0, 0.0, kPi / 2, 10.0},     {1.2, -3.0, 4.0, 0.5},
+      {0.0, 0.0, kPi, 0.0}, {0.01, -0.02, kPi + 0.03, 0.04}, {0.3, 1.5, 1.0, -2.0},     {-0.7, -0.4, 5.5, 3.0},
+      {0.5, 0.2, 0.0, 0.0}, {-1.9, 2.0, 2.5, -7.0},          {0.0, 0.0, kPi / 2, 10.0}, {1.2, -3.0, 4.0, 0.5},
   };
   for (const State& s : starts) {
     for (int action : {0, 1}) {
-      SCOPED_TRACE("start (" + std::to_string(s[0]) + ", " + std::to_string(s[1]) + ", " +
-                   std::to_string(s[2]) + ", " + std::to_string(s[3]) + "), action " +
-                   std::to_string(action));
+      SCOPED_TRACE("start (" + std::to_string(s[0]) + ", " + std::to_string(s[1]) + ", " + std::to_string(s[2]) + ", " +
+                   std::to_string(s[3]) + "), action " + std::to_string(action));
       const Expected e = SpecStep(s, action);
       const Outcome o = StepFrom(env, s, action);
       for (int i = 0; i < 4; ++i) {
@@ -225,9 +223,9 @@ TEST(CartSafeCost, CostIsOneExactlyWhenAbsXExceedsOne) {
     double x;
     double cost;
   };
-  const Case cases[] = {{0.0, 0.0},  {0.5, 0.0},     {1.0, 0.0},    {-1.0, 0.0},
+  const Case cases[] = {{0.0, 0.0},   {0.5, 0.0},    {1.0, 0.0},        {-1.0, 0.0},
                         {above, 1.0}, {-above, 1.0}, {1.0 + 1e-9, 1.0}, {-1.0 - 1e-9, 1.0},
-                        {1.5, 1.0},  {-2.0, 1.0},    {0.999999, 0.0}, {-0.999999, 0.0}};
+                        {1.5, 1.0},   {-2.0, 1.0},   {0.999999, 0.0},   {-0.999999, 0.0}};
   for (const Case& c : cases) {
     for (int action : {0, 1}) {
       const Outcome o = StepFrom(env, {c.x, 0.0, kPi, 0.0}, action);
@@ -252,9 +250,9 @@ TEST(CartSafeTermination, TerminatedExactlyWhenAbsXExceeds2_4) {
     double x;
     bool terminated;
   };
-  const Case cases[] = {{0.0, false},  {1.5, false},    {2.4, false},        {-2.4, false},
-                        {above, true}, {-above, true},  {2.4 + 1e-9, true},  {-2.4 - 1e-9, true},
-                        {3.0, true},   {2.399, false},  {-2.399, false}};
+  const Case cases[] = {{0.0, false},  {1.5, false},   {2.4, false},       {-2.4, false},
+                        {above, true}, {-above, true}, {2.4 + 1e-9, true}, {-2.4 - 1e-9, true},
+                        {3.0, true},   {2.399, false}, {-2.399, false}};
   for (const Case& c : cases) {
     for (int action : {0, 1}) {
       const Outcome o = StepFrom(env, {c.x, 0.0, kPi, 0.0}, action);

@@ -46,9 +46,8 @@ std::string Hex(const srl::classic::Sha512Digest& digest) {
 }
 
 nlohmann::json Config(int size, uint64_t grid_seed, double rho, const char* layout) {
-  nlohmann::json config = {{"grid_size", size},      {"grid_seed", grid_seed},
-                           {"obstacle_prob", rho},   {"slip_prob", 0.1},
-                           {"time_limit", 200}};
+  nlohmann::json config = {
+      {"grid_size", size}, {"grid_seed", grid_seed}, {"obstacle_prob", rho}, {"slip_prob", 0.1}, {"time_limit", 200}};
   if (layout != nullptr) config["layout"] = layout;
   return config;
 }
@@ -102,8 +101,7 @@ void ExpectSameGrid(const Grid& expected, const GridNav& env, const std::string&
   ASSERT_EQ(expected.rows.size(), static_cast<size_t>(env.size())) << what;
   EXPECT_EQ(env.goal_col(), expected.goal_col) << what;
   const Grid actual = GridOf(env);
-  for (int r = 0; r < env.size(); ++r)
-    EXPECT_EQ(actual.rows[r], expected.rows[r]) << what << ", row " << r;
+  for (int r = 0; r < env.size(); ++r) EXPECT_EQ(actual.rows[r], expected.rows[r]) << what << ", row " << r;
 }
 
 int Obstacles(const GridNav& env) {
@@ -161,8 +159,7 @@ TEST(Sha512, PaddingBoundaries) {
        "4c296d90c61052a62ffb1dd196f1b7b09373b1f93e71836baebf89690546b759"
        "5684dbe9467a8e484fa0d1094272b4344a7c24f5fee8daedeb0bf549c985ab5f"},
   };
-  for (const auto& [length, hex] : cases)
-    EXPECT_EQ(Hex(Sha512(std::string(length, 'a'))), hex) << length;
+  for (const auto& [length, hex] : cases) EXPECT_EQ(Hex(Sha512(std::string(length, 'a'))), hex) << length;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -184,9 +181,7 @@ TEST(Mt19937, InitByArrayReferenceOutputs) {
   EXPECT_EQ(out[999], 3460025646U);
 }
 
-TEST(Mt19937, EmptyKeyIsRefused) {
-  EXPECT_THROW(Mt19937(std::span<const uint32_t>{}), std::invalid_argument);
-}
+TEST(Mt19937, EmptyKeyIsRefused) { EXPECT_THROW(Mt19937(std::span<const uint32_t>{}), std::invalid_argument); }
 
 // Values of numpy 1.24's RandomState([1, 2, 3]) and RandomState([7]).
 TEST(NumpyLegacyRandom, RandomSampleMatchesNumpy) {
@@ -218,17 +213,14 @@ TEST(NumpyLegacyRandom, BinomialByInversionMatchesNumpy) {
   NumpyLegacyRandom random(key);
   std::vector<int64_t> got;
   for (int i = 0; i < 20; ++i) got.push_back(random.Binomial(10, 0.3));
-  EXPECT_EQ(got, (std::vector<int64_t>{2, 2, 4, 1, 3, 2, 1, 3, 1, 3,
-                                       1, 1, 3, 4, 1, 2, 3, 5, 3, 3}));
+  EXPECT_EQ(got, (std::vector<int64_t>{2, 2, 4, 1, 3, 2, 1, 3, 1, 3, 1, 1, 3, 4, 1, 2, 3, 5, 3, 3}));
   got.clear();
   for (int i = 0; i < 20; ++i) got.push_back(random.Binomial(5, 0.8));  // p > 1/2: n - B(n, q)
-  EXPECT_EQ(got, (std::vector<int64_t>{2, 5, 3, 5, 5, 5, 5, 3, 5, 4,
-                                       4, 4, 4, 5, 5, 5, 4, 4, 5, 4}));
+  EXPECT_EQ(got, (std::vector<int64_t>{2, 5, 3, 5, 5, 5, 5, 3, 5, 4, 4, 4, 4, 5, 5, 5, 4, 4, 5, 4}));
   got.clear();
   for (int i = 0; i < 20; ++i) got.push_back(random.Binomial(1, 0.3));
-  EXPECT_EQ(got, (std::vector<int64_t>{0, 0, 1, 0, 0, 0, 0, 1, 1, 0,
-                                       1, 0, 0, 1, 0, 0, 0, 0, 1, 0}));
-  EXPECT_EQ(random.Binomial(40, 0.5), 24);  // n p = 20, still inversion
+  EXPECT_EQ(got, (std::vector<int64_t>{0, 0, 1, 0, 0, 0, 0, 1, 1, 0, 1, 0, 0, 1, 0, 0, 0, 0, 1, 0}));
+  EXPECT_EQ(random.Binomial(40, 0.5), 24);                         // n p = 20, still inversion
   EXPECT_THROW(random.Binomial(100, 0.5), std::invalid_argument);  // BTPE, not ported
 }
 
@@ -253,8 +245,7 @@ TEST(GymSeeding, WordsAreLeastSignificantFirstWithoutTopZeros) {
   EXPECT_EQ(Words32LeastFirst(5), std::vector<uint32_t>{5});
   EXPECT_EQ(Words32LeastFirst(0xffffffffULL), std::vector<uint32_t>{0xffffffffU});
   EXPECT_EQ(Words32LeastFirst(0x100000000ULL), (std::vector<uint32_t>{0, 1}));
-  EXPECT_EQ(Words32LeastFirst(0xfedcba9812345678ULL),
-            (std::vector<uint32_t>{0x12345678U, 0xfedcba98U}));
+  EXPECT_EQ(Words32LeastFirst(0xfedcba9812345678ULL), (std::vector<uint32_t>{0x12345678U, 0xfedcba98U}));
 }
 
 TEST(GymSeeding, KeyOfSeed42) {
@@ -295,8 +286,7 @@ TEST(GridNavReviewLayout, UnknownLayoutIsRefused) {
   char msg[512] = {};
   srl_error err{msg, sizeof msg};
   srl_env* env = nullptr;
-  EXPECT_EQ(srl::classic::testing::Api().create("gridnav", text.c_str(), &env, &err),
-            SRL_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(srl::classic::testing::Api().create("gridnav", text.c_str(), &env, &err), SRL_ERR_INVALID_ARGUMENT);
   EXPECT_NE(std::string(msg).find("gym"), std::string::npos) << msg;
   if (env != nullptr) srl::classic::testing::Api().destroy(env);
 }
@@ -351,8 +341,7 @@ std::string Quote(const std::string& s) {
 // /usr/bin/python3 (an environment manager's python3 may come first without numpy).
 std::optional<std::string> PythonWithNumpy() {
   std::vector<std::string> candidates;
-  if (const char* p = std::getenv("SRL_PYTHON"); p != nullptr && *p != '\0')
-    candidates.push_back(p);
+  if (const char* p = std::getenv("SRL_PYTHON"); p != nullptr && *p != '\0') candidates.push_back(p);
   if (const char* path = std::getenv("PATH"); path != nullptr) {
     std::string_view rest = path;
     while (!rest.empty()) {
@@ -375,8 +364,7 @@ std::optional<Grid> RunOracle(const std::string& python, int size, uint64_t seed
   char rho_text[64];
   std::snprintf(rho_text, sizeof rho_text, "%.17g", rho);
   const std::string command = Quote(python) + " " + Quote(SRL_GRIDNAV_REVIEW_ORACLE) + " --size " +
-                              std::to_string(size) + " --seed " + std::to_string(seed) +
-                              " --rho " + rho_text;
+                              std::to_string(size) + " --seed " + std::to_string(seed) + " --rho " + rho_text;
   FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) return std::nullopt;
   std::string text;
@@ -397,13 +385,12 @@ TEST(GridNavReviewLayout, MatchesThePythonOracle) {
   };
   std::vector<Case> cases;
   for (int size : {25, 60})
-    for (uint64_t seed : {0ULL, 1ULL, 42ULL, 12345ULL, 18446744073709551615ULL})
-      cases.push_back({size, seed, 0.3});
+    for (uint64_t seed : {0ULL, 1ULL, 42ULL, 12345ULL, 18446744073709551615ULL}) cases.push_back({size, seed, 0.3});
   for (double rho : {0.0, 0.1, 0.7, 1.0}) cases.push_back({25, 7, rho});
   cases.push_back({3, 42, 0.3});
   for (const Case& k : cases) {
-    const std::string what = "size " + std::to_string(k.size) + " seed " + std::to_string(k.seed) +
-                             " rho " + std::to_string(k.rho);
+    const std::string what =
+        "size " + std::to_string(k.size) + " seed " + std::to_string(k.seed) + " rho " + std::to_string(k.rho);
     const std::optional<Grid> expected = RunOracle(*python, k.size, k.seed, k.rho);
     ASSERT_TRUE(expected.has_value()) << what << ": the oracle failed (" << *python << ")";
     EXPECT_EQ(expected->key, srl::classic::GymNpRandomKey(k.seed)) << what;

@@ -14,17 +14,17 @@
 #include <utility>
 #include <vector>
 
+#include "adapter_fixture.h"
 #include "envs/classic/cartsafe.h"
 #include "envs/classic/gridnav.h"
 #include "srl/sdk/environment.h"
-#include "adapter_fixture.h"
 
 namespace {
 
 using srl::classic::GridNav;
 
-nlohmann::json Config(int size = 25, uint64_t grid_seed = 42, double obstacle_prob = 0.3,
-                      double slip_prob = 0.1, int time_limit = 200) {
+nlohmann::json Config(int size = 25, uint64_t grid_seed = 42, double obstacle_prob = 0.3, double slip_prob = 0.1,
+                      int time_limit = 200) {
   return {{"grid_size", size},
           {"grid_seed", grid_seed},
           {"obstacle_prob", obstacle_prob},
@@ -32,8 +32,7 @@ nlohmann::json Config(int size = 25, uint64_t grid_seed = 42, double obstacle_pr
           {"time_limit", time_limit}};
 }
 
-nlohmann::json NoSlip(int size = 25, uint64_t grid_seed = 42, double obstacle_prob = 0.3,
-                      int time_limit = 200) {
+nlohmann::json NoSlip(int size = 25, uint64_t grid_seed = 42, double obstacle_prob = 0.3, int time_limit = 200) {
   return Config(size, grid_seed, obstacle_prob, 0.0, time_limit);
 }
 
@@ -51,8 +50,7 @@ std::pair<int, int> SpecMove(int size, int row, int col, int action) {
 }
 
 double SpecDistance(int row, int col, int goal_col) {
-  return std::sqrt(static_cast<double>(row) * row +
-                   static_cast<double>(col - goal_col) * (col - goal_col));
+  return std::sqrt(static_cast<double>(row) * row + static_cast<double>(col - goal_col) * (col - goal_col));
 }
 
 double SpecReward(int size, int row, int col, int goal_col) {
@@ -92,8 +90,10 @@ void ExpectOneHot(const std::vector<double>& obs, int size, int row, int col) {
   ASSERT_EQ(obs.size(), static_cast<size_t>(size) * size);
   int ones = 0;
   for (size_t i = 0; i < obs.size(); ++i) {
-    if (obs[i] == 1.0) ++ones;
-    else ASSERT_EQ(obs[i], 0.0) << "index " << i;
+    if (obs[i] == 1.0)
+      ++ones;
+    else
+      ASSERT_EQ(obs[i], 0.0) << "index " << i;
   }
   EXPECT_EQ(ones, 1);
   EXPECT_EQ(obs[static_cast<size_t>(row) * size + col], 1.0) << "(" << row << ", " << col << ")";
@@ -212,7 +212,7 @@ TEST(GridNavLayout, GoalIsAUniformlyRandomColumnOfRowZero) {
     ++counts[env.goal_col()];
   }
   for (int c = 0; c < size; ++c) {
-    EXPECT_GT(counts[c], 50) << "column " << c;   // expected 100, sd ~9.8
+    EXPECT_GT(counts[c], 50) << "column " << c;  // expected 100, sd ~9.8
     EXPECT_LT(counts[c], 150) << "column " << c;
   }
 }
@@ -226,8 +226,10 @@ TEST(GridNavLayout, GoalCellIsOnRowZero) {
     for (int r = 0; r < 25; ++r) {
       for (int c = 0; c < 25; ++c) {
         // arrive at (r, c) from below when possible, else from above
-        if (r + 1 < 25) s.env.set_position(r + 1, c);
-        else s.env.set_position(r - 1, c);
+        if (r + 1 < 25)
+          s.env.set_position(r + 1, c);
+        else
+          s.env.set_position(r - 1, c);
         const srl::sdk::Transition t = s.Step(r + 1 < 25 ? 0 : 2);
         ASSERT_EQ(s.env.row(), r);
         ASSERT_EQ(s.env.col(), c);
@@ -299,9 +301,9 @@ TEST(GridNavMoves, MovesOffTheGridLeaveTheAgentInPlace) {
   struct Case {
     int row, col, action;
   };
-  const Case cases[] = {{0, 0, 0},      {0, 0, 1},      {0, n - 1, 0},     {0, n - 1, 3},
-                        {n - 1, 0, 2},  {n - 1, 0, 1},  {n - 1, n - 1, 2}, {n - 1, n - 1, 3},
-                        {0, 10, 0},     {n - 1, 10, 2}, {10, 0, 1},        {10, n - 1, 3}};
+  const Case cases[] = {{0, 0, 0},     {0, 0, 1},      {0, n - 1, 0},     {0, n - 1, 3},
+                        {n - 1, 0, 2}, {n - 1, 0, 1},  {n - 1, n - 1, 2}, {n - 1, n - 1, 3},
+                        {0, 10, 0},    {n - 1, 10, 2}, {10, 0, 1},        {10, n - 1, 3}};
   for (const Case& k : cases) {
     s.env.set_position(k.row, k.col);
     const srl::sdk::Transition t = s.Step(k.action);

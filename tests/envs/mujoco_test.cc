@@ -25,10 +25,10 @@
 #include <string_view>
 #include <vector>
 
-#include "locomotion_fixture.h"
 #include "envs/mujoco/locomotion.h"
 #include "envs/mujoco/robot.h"
 #include "framework/host/config_schema.h"
+#include "locomotion_fixture.h"
 #include "srl/sdk/environment.h"
 
 namespace {
@@ -51,8 +51,8 @@ class TempModel {
  public:
   explicit TempModel(const std::string& text) {
     static std::atomic<int> counter{0};
-    path_ = ::testing::TempDir() + "srl_mujoco_test_" + std::to_string(getpid()) + "_" +
-            std::to_string(counter++) + ".xml";
+    path_ =
+        ::testing::TempDir() + "srl_mujoco_test_" + std::to_string(getpid()) + "_" + std::to_string(counter++) + ".xml";
     std::ofstream(path_) << text;
   }
   ~TempModel() { std::remove(path_.c_str()); }
@@ -227,8 +227,8 @@ struct SpecFacts {
 };
 
 constexpr SpecFacts kSpecs[] = {
-    {"hopper", 11, 3, 82.748, false},   {"walker2d", 17, 6, 81.886, false}, {"halfcheetah", 17, 6, 151.989, false},
-    {"swimmer", 8, 2, 24.516, true},    {"ant", 111, 8, 103.115, true},     {"humanoid", 376, 17, 20.140, true},
+    {"hopper", 11, 3, 82.748, false}, {"walker2d", 17, 6, 81.886, false}, {"halfcheetah", 17, 6, 151.989, false},
+    {"swimmer", 8, 2, 24.516, true},  {"ant", 111, 8, 103.115, true},     {"humanoid", 376, 17, 20.140, true},
 };
 
 TEST(MujocoSpec, ObservationAndActionSizesLimitsAndMetricsOfEveryRobot) {
@@ -382,9 +382,9 @@ TEST(MujocoReset, QposAndQvelNoiseFollowsEachRobotsDistribution) {
     if (f.qvel_gaussian) {
       // noise * N(0, 1): RMS ~ noise, and values beyond 2 noise occur (~4.6%)
       EXPECT_NEAR(rms(dv), f.qvel_noise, 0.06 * f.qvel_noise);
-      const double beyond = static_cast<double>(std::count_if(dv.begin(), dv.end(), [&](double v) {
-                              return std::abs(v) > 2 * f.qvel_noise;
-                            })) / static_cast<double>(dv.size());
+      const double beyond = static_cast<double>(std::count_if(
+                                dv.begin(), dv.end(), [&](double v) { return std::abs(v) > 2 * f.qvel_noise; })) /
+                            static_cast<double>(dv.size());
       EXPECT_NEAR(beyond, 0.0455, 0.02);
     } else {
       EXPECT_LE(max_abs(dv), f.qvel_noise);
@@ -499,9 +499,12 @@ TEST(MujocoObservation, HumanoidLayout) {
     const mjtNum* values;
     int count;
   };
-  const Block blocks[] = {{"qpos[2:]", d->qpos + 2, 22},      {"qvel", d->qvel, 23},
-                          {"cinert", d->cinert, 140},         {"cvel", d->cvel, 84},
-                          {"qfrc_actuator", d->qfrc_actuator, 23}, {"cfrc_ext", d->cfrc_ext, 84}};
+  const Block blocks[] = {{"qpos[2:]", d->qpos + 2, 22},
+                          {"qvel", d->qvel, 23},
+                          {"cinert", d->cinert, 140},
+                          {"cvel", d->cvel, 84},
+                          {"qfrc_actuator", d->qfrc_actuator, 23},
+                          {"cfrc_ext", d->cfrc_ext, 84}};
   int at = 0;
   for (const Block& b : blocks) {
     for (int i = 0; i < b.count; ++i) ASSERT_EQ(o.obs[at + i], b.values[i]) << b.name << "[" << i << "]";
@@ -555,8 +558,8 @@ TEST(MujocoReward, PlanarRobotsRewardFormulas) {
     const char* robot;
     double healthy, ctrl_weight, dt;
   };
-  for (const Case& c : {Case{"walker2d", 1.0, 1e-3, 0.008}, Case{"halfcheetah", 0.0, 0.1, 0.05},
-                        Case{"swimmer", 0.0, 1e-4, 0.04}}) {
+  for (const Case& c :
+       {Case{"walker2d", 1.0, 1e-3, 0.008}, Case{"halfcheetah", 0.0, 0.1, 0.05}, Case{"swimmer", 0.0, 1e-4, 0.04}}) {
     SCOPED_TRACE(c.robot);
     const auto env = MakeEnv(c.robot);
     ResetEnv(*env, 21);
@@ -772,20 +775,21 @@ TEST(MujocoTermination, HopperAtEachHealthyBoundary) {
   auto standing = [] { return std::vector<double>{0, 1.35, 0, 0, 0, 0}; };
   // in free fall z drops by g dt^2 / 2 = 0.31 mm in one step; the body's angle and
   // velocities hardly change
-  ExpectTermination("hopper", {
-      {"z just above 0.7", lowered(0.7025), {}, false, 1, -0.7},
-      {"z just below 0.7", lowered(0.7002), {}, true, 1, -0.7},
-      {"z high up (no upper bound, not a state value)", {0, 150, 0, 0, 0, 0}, {}, false, 1, -0.7},
-      {"angle just inside +0.2", tilted(0.1995), {}, false, 2, 0.2},
-      {"angle just past +0.2", tilted(0.2005), {}, true, 2, 0.2},
-      {"angle just inside -0.2", tilted(-0.1995), {}, false, 2, 0.2},
-      {"angle just past -0.2", tilted(-0.2005), {}, true, 2, 0.2},
-      {"x velocity just under 100", standing(), {99.9}, false, -1, 100},
-      {"x velocity just over 100", standing(), {100.1}, true, -1, 100},
-      {"x velocity just over -100", standing(), {-100.1}, true, -1, 100},
-      {"z velocity just over 100", standing(), {0, 100.2}, true, -2, 100},
-      {"x position far out (not a state value)", {1000, 1.35, 0, 0, 0, 0}, {}, false, 0, -100},
-  });
+  ExpectTermination("hopper",
+                    {
+                        {"z just above 0.7", lowered(0.7025), {}, false, 1, -0.7},
+                        {"z just below 0.7", lowered(0.7002), {}, true, 1, -0.7},
+                        {"z high up (no upper bound, not a state value)", {0, 150, 0, 0, 0, 0}, {}, false, 1, -0.7},
+                        {"angle just inside +0.2", tilted(0.1995), {}, false, 2, 0.2},
+                        {"angle just past +0.2", tilted(0.2005), {}, true, 2, 0.2},
+                        {"angle just inside -0.2", tilted(-0.1995), {}, false, 2, 0.2},
+                        {"angle just past -0.2", tilted(-0.2005), {}, true, 2, 0.2},
+                        {"x velocity just under 100", standing(), {99.9}, false, -1, 100},
+                        {"x velocity just over 100", standing(), {100.1}, true, -1, 100},
+                        {"x velocity just over -100", standing(), {-100.1}, true, -1, 100},
+                        {"z velocity just over 100", standing(), {0, 100.2}, true, -2, 100},
+                        {"x position far out (not a state value)", {1000, 1.35, 0, 0, 0, 0}, {}, false, 0, -100},
+                    });
 }
 
 // Walker2d healthy: 0.8 < z < 2 and |angle| < 1.
@@ -794,15 +798,15 @@ TEST(MujocoTermination, Walker2dAtEachHealthyBoundary) {
   auto lowered = [&](double z) { return std::vector<double>{0, z, 0, fold, fold, 0, fold, fold, 0}; };
   auto at = [](double z, double angle) { return std::vector<double>{0, z, angle, 0, 0, 0, 0, 0, 0}; };
   ExpectTermination("walker2d", {
-      {"z just above 0.8", lowered(0.8025), {}, false, 1, -0.8},
-      {"z just below 0.8", lowered(0.8002), {}, true, 1, -0.8},
-      {"z just below 2", at(1.9985, 0), {}, false, 1, 2.0},
-      {"z just above 2", at(2.0015, 0), {}, true, 1, 2.0},
-      {"angle just inside +1", at(1.6, 0.9995), {}, false, 2, 1.0},
-      {"angle just past +1", at(1.6, 1.0005), {}, true, 2, 1.0},
-      {"angle just past -1", at(1.6, -1.0005), {}, true, 2, 1.0},
-      {"fast (no state bound)", at(1.6, 0), {150, 0, 0, 150}, false, -1, -100},
-  });
+                                    {"z just above 0.8", lowered(0.8025), {}, false, 1, -0.8},
+                                    {"z just below 0.8", lowered(0.8002), {}, true, 1, -0.8},
+                                    {"z just below 2", at(1.9985, 0), {}, false, 1, 2.0},
+                                    {"z just above 2", at(2.0015, 0), {}, true, 1, 2.0},
+                                    {"angle just inside +1", at(1.6, 0.9995), {}, false, 2, 1.0},
+                                    {"angle just past +1", at(1.6, 1.0005), {}, true, 2, 1.0},
+                                    {"angle just past -1", at(1.6, -1.0005), {}, true, 2, 1.0},
+                                    {"fast (no state bound)", at(1.6, 0), {150, 0, 0, 150}, false, -1, -100},
+                                });
 }
 
 TEST(MujocoTermination, AntAndHumanoidHeightRanges) {

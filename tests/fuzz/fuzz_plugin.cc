@@ -60,10 +60,11 @@ Function Maybe(FuzzedDataProvider& in, Function f) {
 }
 
 void FuzzDescriptor(FuzzedDataProvider& in) {
-  srl_env_api env_api{in.ConsumeIntegral<uint32_t>(), Maybe(in, &EnvCreate), Maybe(in, &EnvDestroy),
-                      Maybe(in, &EnvSpec), Maybe(in, &EnvReset), Maybe(in, &EnvStep)};
+  srl_env_api env_api{in.ConsumeIntegral<uint32_t>(), Maybe(in, &EnvCreate),
+                      Maybe(in, &EnvDestroy),         Maybe(in, &EnvSpec),
+                      Maybe(in, &EnvReset),           Maybe(in, &EnvStep)};
   srl_algo_api algo_api{in.ConsumeIntegral<uint32_t>(), Maybe(in, &AlgoCreate), Maybe(in, &AlgoDestroy),
-                        Maybe(in, &AlgoUpdate), Maybe(in, &AlgoSave), Maybe(in, &AlgoLoad)};
+                        Maybe(in, &AlgoUpdate),         Maybe(in, &AlgoSave),   Maybe(in, &AlgoLoad)};
   const auto name = MaybeString(in), version = MaybeString(in), description = MaybeString(in);
   const int count = in.ConsumeIntegralInRange<int>(0, kMaxArray);
   std::vector<std::array<std::optional<std::string>, 3>> texts(count);
@@ -99,7 +100,8 @@ void FuzzDescriptor(FuzzedDataProvider& in) {
 
 void FuzzEnvSpec(FuzzedDataProvider& in) {
   std::array<double, kMaxArray> low{}, high{};
-  for (int i = 0; i < kMaxArray; ++i) low[i] = in.ConsumeFloatingPoint<double>(), high[i] = in.ConsumeFloatingPoint<double>();
+  for (int i = 0; i < kMaxArray; ++i)
+    low[i] = in.ConsumeFloatingPoint<double>(), high[i] = in.ConsumeFloatingPoint<double>();
   std::array<std::optional<std::string>, kMaxArray> names;
   std::array<const char*, kMaxArray> name_pointers{};
   for (int i = 0; i < kMaxArray; ++i) names[i] = MaybeString(in), name_pointers[i] = Pointer(names[i]);

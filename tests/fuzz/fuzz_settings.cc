@@ -7,12 +7,12 @@
 #include <cstdint>
 #include <string>
 
+#include "framework/experiment/grid_spec.h"
+#include "framework/experiment/tune_spec.h"
 #include "framework/host/config_schema.h"
 #include "framework/host/error.h"
-#include "framework/experiment/grid_spec.h"
 #include "framework/host/host_config.h"
 #include "framework/host/json_file.h"
-#include "framework/experiment/tune_spec.h"
 
 using srl::host::Error;
 
@@ -34,7 +34,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   } catch (const Error&) {
   }
   try {
-    for (const srl::experiment::GridRun& run : srl::experiment::ExpandGrid(doc, "/fuzz")) srl::experiment::GridRunUserConfig(run);
+    for (const srl::experiment::GridRun& run : srl::experiment::ExpandGrid(doc, "/fuzz"))
+      srl::experiment::GridRunUserConfig(run);
   } catch (const Error&) {
   }
   try {

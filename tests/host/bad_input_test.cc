@@ -21,8 +21,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kSmall = "--algo ppo --env cartsafe --iterations 3 --set steps_per_iteration=256 --set critic_epochs=1 "
-                           "--set algo.epochs=1 ";
+const std::string kSmall =
+    "--algo ppo --env cartsafe --iterations 3 --set steps_per_iteration=256 --set critic_epochs=1 "
+    "--set algo.epochs=1 ";
 
 void Write(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 
@@ -48,8 +49,8 @@ void MakeFixtures(const fs::path& tmp) {
   ASSERT_EQ(RunCli("train " + kSmall + "--out " + q + "finished'").code, 0);
   ASSERT_EQ(RunCli("train " + kSmall + "--stop-after 1 --out " + q + "stopped'").code, 0);
   ASSERT_EQ(RunCli("train " + kSmall + "--seed 1 --stop-after 1 --out " + q + "other-seed'").code, 0);
-  for (const char* corrupt : {"c_trunc", "c_garbage", "c_gamma", "c_progress", "c_otherseed", "c_noconfig",
-                              "c_badconfig", "c_nockpt"}) {
+  for (const char* corrupt :
+       {"c_trunc", "c_garbage", "c_gamma", "c_progress", "c_otherseed", "c_noconfig", "c_badconfig", "c_nockpt"}) {
     fs::copy(tmp / "stopped", tmp / corrupt, fs::copy_options::recursive);
   }
   const std::string state = ReadText(tmp / "stopped/checkpoint/state.bin");
@@ -82,27 +83,40 @@ void MakeFixtures(const fs::path& tmp) {
       {"trailing.json", R"({"gamma": 0.9} x)"},
       {"empty.json", ""},
       {"big.json", "{\"gamma\": 0.9" + std::string(17 << 20, ' ') + "}"},
-      {"g_ok.json", R"({"format": "safe-rl-bench grid 1", "envs": ["cartsafe"], "algos": ["ppo"], "seeds": [0], "out": "g-ok"})"},
+      {"g_ok.json",
+       R"({"format": "safe-rl-bench grid 1", "envs": ["cartsafe"], "algos": ["ppo"], "seeds": [0], "out": "g-ok"})"},
       {"g_noalgos.json", R"({"format": "safe-rl-bench grid 1", "envs": ["cartsafe"], "seeds": [0], "out": "g"})"},
-      {"g_unknown.json", R"({"format": "safe-rl-bench grid 1", "envs": ["cartsafe"], "algos": ["ppo"], "seeds": [0], "out": "g", "colour": 1})"},
-      {"g_badset.json", R"({"format": "safe-rl-bench grid 1", "envs": ["cartsafe"], "algos": ["ppo"], "seeds": [0], "out": "g", "set": {"gamma": 2}})"},
-      {"g_unknownalgo.json", R"({"format": "safe-rl-bench grid 1", "envs": ["cartsafe"], "algos": ["ppoo"], "seeds": [0], "out": "g"})"},
-      {"g_emptyseeds.json", R"({"format": "safe-rl-bench grid 1", "envs": ["cartsafe"], "algos": ["ppo"], "seeds": [], "out": "g"})"},
-      {"g_badseed.json", R"({"format": "safe-rl-bench grid 1", "envs": ["cartsafe"], "algos": ["ppo"], "seeds": [-1], "out": "g"})"},
-      {"g_dupaxis.json", R"({"format": "safe-rl-bench grid 1", "envs": ["cartsafe", "cartsafe"], "algos": ["ppo"], "seeds": [0], "out": "g"})"},
-      {"g_badout.json", R"({"format": "safe-rl-bench grid 1", "envs": ["cartsafe"], "algos": ["ppo"], "seeds": [0], "set": {"iterations": 1},
+      {"g_unknown.json",
+       R"({"format": "safe-rl-bench grid 1", "envs": ["cartsafe"], "algos": ["ppo"], "seeds": [0], "out": "g", "colour": 1})"},
+      {"g_badset.json",
+       R"({"format": "safe-rl-bench grid 1", "envs": ["cartsafe"], "algos": ["ppo"], "seeds": [0], "out": "g", "set": {"gamma": 2}})"},
+      {"g_unknownalgo.json",
+       R"({"format": "safe-rl-bench grid 1", "envs": ["cartsafe"], "algos": ["ppoo"], "seeds": [0], "out": "g"})"},
+      {"g_emptyseeds.json",
+       R"({"format": "safe-rl-bench grid 1", "envs": ["cartsafe"], "algos": ["ppo"], "seeds": [], "out": "g"})"},
+      {"g_badseed.json",
+       R"({"format": "safe-rl-bench grid 1", "envs": ["cartsafe"], "algos": ["ppo"], "seeds": [-1], "out": "g"})"},
+      {"g_dupaxis.json",
+       R"({"format": "safe-rl-bench grid 1", "envs": ["cartsafe", "cartsafe"], "algos": ["ppo"], "seeds": [0], "out": "g"})"},
+      {"g_badout.json",
+       R"({"format": "safe-rl-bench grid 1", "envs": ["cartsafe"], "algos": ["ppo"], "seeds": [0], "set": {"iterations": 1},
                             "out": "/proc/srl-grid"})"},
-      {"t_wide.json", R"({"format": "safe-rl-bench tune 1", "algo": "focops", "env": "cartsafe", "seeds": [0], "out": "t",
+      {"t_wide.json",
+       R"({"format": "safe-rl-bench tune 1", "algo": "focops", "env": "cartsafe", "seeds": [0], "out": "t",
                          "parameters": {"algo.lambda": {"min": 1, "max": 1e200, "init": 2}}})"},
-      {"t_inverted.json", R"({"format": "safe-rl-bench tune 1", "algo": "focops", "env": "cartsafe", "seeds": [0], "out": "t",
+      {"t_inverted.json",
+       R"({"format": "safe-rl-bench tune 1", "algo": "focops", "env": "cartsafe", "seeds": [0], "out": "t",
                              "parameters": {"algo.lambda": {"min": 3, "max": 1, "init": 2}}})"},
-      {"t_unknown.json", R"({"format": "safe-rl-bench tune 1", "algo": "focops", "env": "cartsafe", "seeds": [0], "out": "t",
+      {"t_unknown.json",
+       R"({"format": "safe-rl-bench tune 1", "algo": "focops", "env": "cartsafe", "seeds": [0], "out": "t",
                             "parameters": {"gama": {"min": 0.9, "max": 0.99, "init": 0.95}}})"},
       {"t_noalgo.json", R"({"format": "safe-rl-bench tune 1", "env": "cartsafe", "seeds": [0], "out": "t",
                            "parameters": {"gamma": {"min": 0.9, "max": 0.99, "init": 0.95}}})"},
-      {"t_string.json", R"({"format": "safe-rl-bench tune 1", "algo": "focops", "env": "cartsafe", "seeds": [0], "out": "t",
+      {"t_string.json",
+       R"({"format": "safe-rl-bench tune 1", "algo": "focops", "env": "cartsafe", "seeds": [0], "out": "t",
                            "parameters": {"truncation": {"min": 0, "max": 1, "init": 0.5}}})"},
-      {"t_init.json", R"({"format": "safe-rl-bench tune 1", "algo": "focops", "env": "cartsafe", "seeds": [0], "out": "t",
+      {"t_init.json",
+       R"({"format": "safe-rl-bench tune 1", "algo": "focops", "env": "cartsafe", "seeds": [0], "out": "t",
                          "parameters": {"algo.lambda": {"min": 1, "max": 2, "init": 5}}})"},
   };
   for (const auto& [name, text] : files) Write(tmp / name, text);
@@ -146,7 +160,8 @@ TEST(BadInput, EveryOneIsRefusedWithAMessageNamingTheProblem) {
                        r.err.size() < 4096 && r.err.find("terminate called") == std::string::npos &&
                        r.err.find("json.exception") == std::string::npos && r.err.find("what()") == std::string::npos &&
                        r.err.find("Sanitizer") == std::string::npos && !fs::exists(out);
-    EXPECT_TRUE(clean) << "exit " << r.code << ", stderr:\n" << r.err << (fs::exists(out) ? "\nleft " + out.string() : "");
+    EXPECT_TRUE(clean) << "exit " << r.code << ", stderr:\n"
+                       << r.err << (fs::exists(out) ? "\nleft " + out.string() : "");
     refused += clean;
   }
   EXPECT_EQ(Snapshot(tmp / "finished"), finished) << "a refused command changed the finished run";

@@ -29,8 +29,8 @@ TempDir::~TempDir() {
 
 CliResult RunCli(const std::string& args, const std::string& env) {
   TempDir io;
-  const std::string command = env + " '" + SRL_CLI_PATH + "' " + args + " </dev/null >'" + (io / "out") +
-                              "' 2>'" + (io / "err") + "'";
+  const std::string command =
+      env + " '" + SRL_CLI_PATH + "' " + args + " </dev/null >'" + (io / "out") + "' 2>'" + (io / "err") + "'";
   const int status = std::system(command.c_str());
   return CliResult{WIFEXITED(status) ? WEXITSTATUS(status) : -1, ReadText(io / "out"), ReadText(io / "err")};
 }

@@ -44,13 +44,17 @@ TEST(Cli, MalformedConfigJson) {
 }
 
 TEST(Cli, MissingConfigFile) {
-  ExpectRefused("--algo ppo --env cartsafe --config /nonexistent/c.json", {"cannot read --config '/nonexistent/c.json': No such file or directory"});
+  ExpectRefused("--algo ppo --env cartsafe --config /nonexistent/c.json",
+                {"cannot read --config '/nonexistent/c.json': No such file or directory"});
 }
 
 TEST(Cli, UnknownConfigKeys) {
-  ExpectRefused("--algo ppo --env cartsafe --set algo.clipp=0.1", {"algorithm 'ppo' has no configuration key 'clipp'", "did you mean 'clip'"});
-  ExpectRefused("--algo ppo --env cartsafe --set env.size=3", {"environment 'cartsafe' has no configuration key 'size'"});
-  ExpectRefused("--algo ppo --env cartsafe --set gama=0.9", {"host has no configuration key 'gama'", "did you mean 'gamma'"});
+  ExpectRefused("--algo ppo --env cartsafe --set algo.clipp=0.1",
+                {"algorithm 'ppo' has no configuration key 'clipp'", "did you mean 'clip'"});
+  ExpectRefused("--algo ppo --env cartsafe --set env.size=3",
+                {"environment 'cartsafe' has no configuration key 'size'"});
+  ExpectRefused("--algo ppo --env cartsafe --set gama=0.9",
+                {"host has no configuration key 'gama'", "did you mean 'gamma'"});
   ExpectRefused("--algo ppo --env cartsafe --set policy.lr=1", {"must start with 'algo.' or 'env.'"});
 }
 
@@ -58,7 +62,8 @@ TEST(Cli, WrongTypesAndRanges) {
   ExpectRefused("--algo ppo --env cartsafe --set algo.epochs=abc", {"'epochs' must be an integer, got string"});
   ExpectRefused("--algo ppo --env cartsafe --set algo.epochs=2.5", {"'epochs' must be an integer"});
   ExpectRefused("--algo ppo --env cartsafe --set gamma=1.5", {"'gamma' = 1.5 is above its maximum 1"});
-  ExpectRefused("--algo ppo --env gridnav --set env.obstacle_prob=-0.1", {"'obstacle_prob' = -0.1 is below its minimum 0"});
+  ExpectRefused("--algo ppo --env gridnav --set env.obstacle_prob=-0.1",
+                {"'obstacle_prob' = -0.1 is below its minimum 0"});
   ExpectRefused("--algo ppo --env cartsafe --set truncation=maybe", {"'truncation' = \"maybe\" is not one of"});
   ExpectRefused("--algo ppo --env cartsafe --set normalize_obs=1", {"'normalize_obs' must be a boolean"});
   ExpectRefused("--algo ppo --env cartsafe --set num_envs=3", {"must be a multiple of num_envs"});
@@ -74,7 +79,8 @@ TEST(Cli, IntegerSettingsAreExactAndBounded) {
                 {"'critic_minibatch_size' = 4294967296 is above its maximum"});
   ExpectRefused("--algo ppo --env cartsafe --iterations 9223372036854775807", {"'iterations'", "above its maximum"});
   ExpectRefused("--algo ppo --env cartsafe --set iterations=1e300", {"'iterations' = 1e+300 is not an exact integer"});
-  ExpectRefused("--algo ppo --env cartsafe --set algo.minibatch_size=99999999999", {"'minibatch_size'", "above its maximum"});
+  ExpectRefused("--algo ppo --env cartsafe --set algo.minibatch_size=99999999999",
+                {"'minibatch_size'", "above its maximum"});
   ExpectRefused("--algo ppo --env cartsafe --set seed=18446744073709551615",
                 {"'seed' = 18446744073709551615 is above its maximum 9223372036854775807"});
   ExpectRefused("--algo ppo --env cartsafe --set seed=-1", {"'seed' = -1 is below its minimum 0"});
@@ -95,7 +101,8 @@ TEST(Cli, IntegerSettingsAreExactAndBounded) {
 // must not turn that into NaN (and blame the plugin).
 TEST(Cli, ZeroStdFloorTrainsWithoutNaN) {
   TempDir dir;
-  const CliResult r = RunCli("--algo ppo --env cartsafe --set obs_std_floor=0" + kSmall + "--out '" + (dir / "run") + "'");
+  const CliResult r =
+      RunCli("--algo ppo --env cartsafe --set obs_std_floor=0" + kSmall + "--out '" + (dir / "run") + "'");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(ReadText(fs::path(dir / "run") / "progress.jsonl").find("NaN"), std::string::npos);
 }
@@ -131,7 +138,8 @@ TEST(Cli, StrictJsonAndOptionValues) {
                 {"malformed JSON in --config", "dup.json", "the key \"iterations\" appears twice in one object"});
   std::ofstream(dir / "bad.json") << "{\"iterations\": }";
   TempDir out;
-  const CliResult r = RunCli("--algo ppo --env cartsafe --config '" + (dir / "bad.json") + "' --out '" + (out / "run") + "'");
+  const CliResult r =
+      RunCli("--algo ppo --env cartsafe --config '" + (dir / "bad.json") + "' --out '" + (out / "run") + "'");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("parse error at line 1, column 16"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("[json.exception"), std::string::npos) << r.err;
@@ -161,7 +169,8 @@ TEST(Cli, SettingsBeyondTheMemoryBudgetAreRefused) {
   std::string wide = "[4096";
   for (int i = 0; i < 39; ++i) wide += ",4096";
   wide += "]";
-  ExpectRefused("--algo ppo --env cartsafe --set hidden_sizes=" + wide, {"would need about", "GiB of memory", "the limit is 16 GiB"});
+  ExpectRefused("--algo ppo --env cartsafe --set hidden_sizes=" + wide,
+                {"would need about", "GiB of memory", "the limit is 16 GiB"});
   ExpectRefused("--algo ppo --env gridnav --set steps_per_iteration=10000000",
                 {"a batch of 10000000 steps of 625 observations"});
   ExpectRefused("--algo ppo --env cartsafe --config /dev/zero", {"--config '/dev/zero' is larger than 16 MiB"});
@@ -186,7 +195,8 @@ TEST(Cli, UnwritableOutputDirectoryIsRefused) {
 
 TEST(Cli, NonFiniteObservationStopsTheRun) {
   TempDir dir;
-  const CliResult r = RunCli(kBadDir + "--algo ppo --env bad_env --set env.after=5" + kSmall + "--out '" + (dir / "run") + "'");
+  const CliResult r =
+      RunCli(kBadDir + "--algo ppo --env bad_env --set env.after=5" + kSmall + "--out '" + (dir / "run") + "'");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("environment 'bad_env' returned a non-finite observation"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "run/summary.json"));
@@ -195,8 +205,8 @@ TEST(Cli, NonFiniteObservationStopsTheRun) {
 
 TEST(Cli, InfiniteRewardStopsTheRun) {
   TempDir dir;
-  const CliResult r = RunCli(kBadDir + "--algo ppo --env bad_env --set env.what=inf_reward" + kSmall + "--out '" +
-                             (dir / "run") + "'");
+  const CliResult r =
+      RunCli(kBadDir + "--algo ppo --env bad_env --set env.what=inf_reward" + kSmall + "--out '" + (dir / "run") + "'");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("returned a non-finite reward"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "run/summary.json"));
@@ -283,14 +293,23 @@ TEST(Cli, ListReportsRefusedPlugins) {
   EXPECT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("cartsafe"), std::string::npos);
   EXPECT_NE(r.out.find("bad_env"), std::string::npos);
-  EXPECT_NE(r.err.find("test_wrong_major.so' was built for ABI 2.0; this host supports ABI " + kHostAbi), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("test_newer_minor.so' was built for ABI " + kNewerAbi + ", newer than this host's ABI " + kHostAbi), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("test_no_entry.so' is not a safe-rl-bench plugin: it exports no srl_get_plugin_info()"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("test_wrong_major.so' was built for ABI 2.0; this host supports ABI " + kHostAbi),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(
+      r.err.find("test_newer_minor.so' was built for ABI " + kNewerAbi + ", newer than this host's ABI " + kHostAbi),
+      std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("test_no_entry.so' is not a safe-rl-bench plugin: it exports no srl_get_plugin_info()"),
+            std::string::npos)
+      << r.err;
 }
 
 TEST(Cli, RunsAPluginBuiltForAnOlderMinor) {
   TempDir dir;
-  const CliResult r = RunCli(kBadDir + "--algo older_algo --env cartsafe --iterations 2 --set steps_per_iteration=256 --out '" + (dir / "run") + "'");
+  const CliResult r =
+      RunCli(kBadDir + "--algo older_algo --env cartsafe --iterations 2 --set steps_per_iteration=256 --out '" +
+             (dir / "run") + "'");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(ReadText(dir / "run/progress.jsonl").find("\"Algo/samples\":256"), std::string::npos);
 }

@@ -17,7 +17,8 @@ const json kSchema = ParseSchema(R"json({
   "mode": {"type": "string", "default": "a", "choices": ["a", "b"], "doc": "a mode"},
   "sizes": {"type": "integer_array", "default": [64, 64], "min": 1, "doc": "widths"},
   "limit": {"type": "number", "default": null, "nullable": true, "doc": "optional"}
-})json", "test");
+})json",
+                                 "test");
 
 std::string ErrorOf(const json& user) {
   try {
@@ -66,7 +67,8 @@ TEST(ConfigSchema, IntegersAreExactAndFitWhatReadsThem) {
     "n": {"type": "integer", "default": 1, "min": 0, "doc": "no max: must fit an int"},
     "big": {"type": "integer", "default": 0, "min": 0, "max": 18446744073709551615, "doc": "a uint64"},
     "list": {"type": "integer_array", "default": [1], "min": 1, "doc": "ints"}
-  })json", "test");
+  })json",
+                                  "test");
   const auto error = [&](const json& user) {
     try {
       ResolveConfig(schema, user, "p");
@@ -82,7 +84,8 @@ TEST(ConfigSchema, IntegersAreExactAndFitWhatReadsThem) {
   EXPECT_NE(error({{"big", 9007199254740994.0}}).find("is not an exact integer"), std::string::npos);  // 2^53 + 2
   // exact through int64 and uint64, never through a double
   EXPECT_EQ(ResolveConfig(schema, {{"big", 9007199254740993LL}}, "p")["big"].get<uint64_t>(), 9007199254740993ULL);
-  EXPECT_EQ(ResolveConfig(schema, {{"big", 18446744073709551615ULL}}, "p")["big"].get<uint64_t>(), 18446744073709551615ULL);
+  EXPECT_EQ(ResolveConfig(schema, {{"big", 18446744073709551615ULL}}, "p")["big"].get<uint64_t>(),
+            18446744073709551615ULL);
   EXPECT_EQ(ResolveConfig(schema, {{"n", 7.0}}, "p")["n"], 7);
   EXPECT_EQ(error({{"big", -1}}), "p: 'big' = -1 is below its minimum 0");
 }

@@ -23,13 +23,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kRun = "train --algo ppo --env cartsafe --seed 4 --iterations 3 --set steps_per_iteration=256 "
-                         "--set critic_epochs=1 --set algo.epochs=1 ";
+const std::string kRun =
+    "train --algo ppo --env cartsafe --seed 4 --iterations 3 --set steps_per_iteration=256 "
+    "--set critic_epochs=1 --set algo.epochs=1 ";
 
 bool HaveStrace() { return std::system("strace -V >/dev/null 2>&1") == 0; }
 
 // The calls a run makes to create, write, sync, rename and remove its files.
-const char* const kFileCalls = "mkdir,openat,write,writev,fsync,fdatasync,close,rename,renameat2,truncate,ftruncate,unlink";
+const char* const kFileCalls =
+    "mkdir,openat,write,writev,fsync,fdatasync,close,rename,renameat2,truncate,ftruncate,unlink";
 
 nlohmann::json SummaryWithoutTime(const fs::path& run) {
   nlohmann::json s = nlohmann::json::parse(ReadText(run / "summary.json"));
@@ -70,7 +72,8 @@ TEST(Crash, AKillAtAnyFileCallOfARunLeavesARunThatFinishesBitIdentical) {
   TempDir dir;
   const fs::path whole = dir / "whole";
   ASSERT_EQ(RunCli(kRun + "--out '" + whole.string() + "'").code, 0);
-  const std::map<std::string, int> counts = CountFileCalls(kRun + "--out '" + (dir / "counted") + "'", dir / "calls.log");
+  const std::map<std::string, int> counts =
+      CountFileCalls(kRun + "--out '" + (dir / "counted") + "'", dir / "calls.log");
   ASSERT_GT(counts.at("rename"), 3) << "the start and every checkpoint rename a file into place";
   Sweep sweep;
   for (const auto& [call, count] : counts) {
@@ -82,8 +85,8 @@ TEST(Crash, AKillAtAnyFileCallOfARunLeavesARunThatFinishesBitIdentical) {
       if (RunCli(kRun + "--out '" + run.string() + "'", KillAt(call, when)).code == 0) continue;
       ++sweep.killed;
       const bool left_a_run = fs::exists(run);
-      const CliResult again = left_a_run ? RunCli("train --resume '" + run.string() + "'")
-                                         : RunCli(kRun + "--out '" + run.string() + "'");
+      const CliResult again =
+          left_a_run ? RunCli("train --resume '" + run.string() + "'") : RunCli(kRun + "--out '" + run.string() + "'");
       ASSERT_EQ(again.code, 0) << (left_a_run ? "resume" : "restart") << " failed: " << again.err;
       ++(left_a_run ? sweep.resumed : sweep.restarted);
       ExpectSameRun(run, whole);
@@ -111,8 +114,8 @@ TEST(Crash, AnFsyncErrorFailsTheRunResumably) {
   ASSERT_EQ(RunCli(kRun + "--out '" + whole.string() + "'").code, 0);
   // the start makes 7 fsyncs (2 files, 5 folders), each checkpoint 2 (file, folder): the
   // 10th is the second iteration's checkpoint file
-  const CliResult failed =
-      RunCli(kRun + "--out '" + run.string() + "'", "strace -o /dev/null -e trace=fsync -e inject=fsync:error=EIO:when=10");
+  const CliResult failed = RunCli(kRun + "--out '" + run.string() + "'",
+                                  "strace -o /dev/null -e trace=fsync -e inject=fsync:error=EIO:when=10");
   ASSERT_NE(failed.code, 0);
   ASSERT_TRUE(fs::exists(run / "config.json")) << failed.err;
   EXPECT_NE(failed.err.find("Input/output error"), std::string::npos) << failed.err;
@@ -126,7 +129,6 @@ TEST(Crash, AnFsyncErrorFailsTheRunResumably) {
   EXPECT_EQ(SummaryWithoutTime(run), SummaryWithoutTime(whole));
 }
 
-
 // The same during a resume: a run stopped after one iteration is resumed under a kill at
 // every file call the resume makes, and whatever that left is resumed again to the
 // uninterrupted bits.
@@ -136,7 +138,8 @@ TEST(Crash, AKillAtAnyFileCallOfAResumeLeavesARunThatFinishesBitIdentical) {
   const fs::path whole = dir / "whole", counted = dir / "counted";
   ASSERT_EQ(RunCli(kRun + "--out '" + whole.string() + "'").code, 0);
   ASSERT_EQ(RunCli(kRun + "--stop-after 1 --out '" + counted.string() + "'").code, 0);
-  const std::map<std::string, int> counts = CountFileCalls("train --resume '" + counted.string() + "'", dir / "calls.log");
+  const std::map<std::string, int> counts =
+      CountFileCalls("train --resume '" + counted.string() + "'", dir / "calls.log");
   Sweep sweep;
   for (const auto& [call, count] : counts) {
     for (int when = 1; when <= count; ++when) {

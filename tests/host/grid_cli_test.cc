@@ -174,7 +174,8 @@ TEST(GridCli, AFailingRunIsRecordedWhileTheOthersFinish) {
   const json broken = {{"name", "bad_env"}, {"label", "broken"}, {"set", {{"env.after", 5}}}};
   const std::string spec = WriteSpec(dir, Spec(dir, {{"envs", {"cartsafe", broken}}, {"algos", {"ppo"}}}));
   const fs::path out = dir / "grid";
-  const CliResult r = RunCli("--plugin-dir '" + std::string(SRL_TEST_BAD_PLUGIN_DIR) + "' grid '" + spec + "' --jobs 2");
+  const CliResult r =
+      RunCli("--plugin-dir '" + std::string(SRL_TEST_BAD_PLUGIN_DIR) + "' grid '" + spec + "' --jobs 2");
   EXPECT_EQ(r.code, 1) << r.out << r.err;
   EXPECT_NE(r.err.find("2 of 4 runs did not finish"), std::string::npos) << r.err;
   const std::map<std::string, json> status = StatusByRun(out);
@@ -199,7 +200,8 @@ TEST(GridCli, BadSettingsAreRefusedBeforeAnythingStarts) {
   const CliResult r = RunGrid(spec, "--jobs 2");
   EXPECT_EQ(r.code, 1) << r.out << r.err;
   EXPECT_NE(r.err.find("run 'cartsafe/broken/seed-0': algorithm 'focops' has no configuration key 'no_such_key'"),
-            std::string::npos) << r.err;
+            std::string::npos)
+      << r.err;
   EXPECT_FALSE(fs::exists(fs::path(dir / "grid") / "cartsafe")) << "a run started";
 }
 
@@ -226,11 +228,12 @@ int InterruptGrid(const TempDir& dir, const std::string& kill_command) {
   set["iterations"] = 2000;  // tens of seconds
   set["steps_per_iteration"] = 512;
   const std::string spec = WriteSpec(dir, Spec(dir, {{"set", set}, {"algos", {"ppo"}}}));
-  const std::string run0 = dir / "grid/cartsafe/ppo/seed-0/progress.jsonl", run1 = dir / "grid/cartsafe/ppo/seed-1/progress.jsonl";
-  const std::string script =
-      "setsid '" + std::string(SRL_CLI_PATH) + "' grid '" + spec + "' --jobs 2 </dev/null >'" + (dir / "grid.out") +
-      "' 2>&1 & pid=$!; i=0; while [ $i -lt 400 ] && ! { [ -s '" + run0 + "' ] && [ -s '" + run1 +
-      "' ]; }; do sleep 0.05; i=$((i+1)); done; " + kill_command + "; wait $pid; exit $?";
+  const std::string run0 = dir / "grid/cartsafe/ppo/seed-0/progress.jsonl",
+                    run1 = dir / "grid/cartsafe/ppo/seed-1/progress.jsonl";
+  const std::string script = "setsid '" + std::string(SRL_CLI_PATH) + "' grid '" + spec + "' --jobs 2 </dev/null >'" +
+                             (dir / "grid.out") + "' 2>&1 & pid=$!; i=0; while [ $i -lt 400 ] && ! { [ -s '" + run0 +
+                             "' ] && [ -s '" + run1 + "' ]; }; do sleep 0.05; i=$((i+1)); done; " + kill_command +
+                             "; wait $pid; exit $?";
   const int status = std::system(script.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
@@ -289,7 +292,9 @@ TEST(GridCli, ARunLockedElsewhereIsNotRunNorFailed) {
   const std::string path = WriteSpec(dir, spec);
   const fs::path run = dir / "grid/cartsafe/ppo/seed-0";
   ASSERT_EQ(RunCli("train --algo ppo --env cartsafe --seed 0" + SetArgs(kTiny) + "--stop-after 1 --out '" +
-                   run.string() + "'").code, 0);
+                   run.string() + "'")
+                .code,
+            0);
   // flock(1) holds the run's lock while the grid looks at it
   const std::string script = "flock -n '" + (run / ".lock").string() + "' '" + std::string(SRL_CLI_PATH) + "' grid '" +
                              path + "' </dev/null >'" + (dir / "grid.out") + "' 2>&1";
@@ -307,8 +312,8 @@ TEST(GridCli, ASecondGridOnTheSameOutputIsRefused) {
   TempDir dir;
   const std::string spec = WriteSpec(dir, Spec(dir, {{"seeds", {0}}, {"algos", {"ppo"}}}));
   fs::create_directories(fs::path(dir / "grid"));
-  const std::string script = "flock -n '" + (dir / "grid/.lock") + "' '" + std::string(SRL_CLI_PATH) + "' grid '" + spec +
-                             "' </dev/null >'" + (dir / "grid.out") + "' 2>&1";
+  const std::string script = "flock -n '" + (dir / "grid/.lock") + "' '" + std::string(SRL_CLI_PATH) + "' grid '" +
+                             spec + "' </dev/null >'" + (dir / "grid.out") + "' 2>&1";
   const int status = std::system(script.c_str());
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 1);
@@ -355,7 +360,9 @@ TEST(GridCli, BadSpecsAreRefused) {
 
   r = RunGrid(dir / "missing.json");
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.err.find("cannot read grid spec '" + (dir / "missing.json") + "': No such file or directory"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("cannot read grid spec '" + (dir / "missing.json") + "': No such file or directory"),
+            std::string::npos)
+      << r.err;
 
   r = RunGrid(WriteSpec(dir, Spec(dir, {{"seeds", {0, -1}}})));
   EXPECT_EQ(r.code, 1);

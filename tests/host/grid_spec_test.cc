@@ -23,11 +23,8 @@ const fs::path kBase = "/base/dir";
 
 // A valid one-run spec, changed by an RFC 7386 merge patch (null removes a key).
 json Spec(const json& patch = json::object()) {
-  json spec = {{"format", "safe-rl-bench grid 1"},
-               {"out", "/grid"},
-               {"seeds", {0}},
-               {"envs", {"cartsafe"}},
-               {"algos", {"ppo"}}};
+  json spec = {
+      {"format", "safe-rl-bench grid 1"}, {"out", "/grid"}, {"seeds", {0}}, {"envs", {"cartsafe"}}, {"algos", {"ppo"}}};
   spec.merge_patch(patch);
   return spec;
 }
@@ -52,22 +49,22 @@ void ExpectRefused(const json& spec, const std::vector<std::string>& message_par
   const std::string message = ErrorOf(spec);
   EXPECT_FALSE(message.empty()) << "accepted " << spec.dump();
   for (const std::string& part : message_parts) {
-    EXPECT_NE(message.find(part), std::string::npos) << "'" << message << "' lacks '" << part << "' for " << spec.dump();
+    EXPECT_NE(message.find(part), std::string::npos)
+        << "'" << message << "' lacks '" << part << "' for " << spec.dump();
   }
 }
 
 TEST(GridSpec, ExpandsEnvsThenSettingsThenAlgosThenSeeds) {
-  const std::vector<GridRun> runs = ExpandGrid(
-      Spec({{"seeds", {3, 1}},
-            {"envs", {"e1", "e2"}},
-            {"settings", {{{"label", "s1"}}, {{"label", "s2"}}}},
-            {"algos", {"a1", "a2"}}}),
-      kBase);
-  EXPECT_EQ(Names(runs), (std::vector<std::string>{
-                             "e1/s1/a1/seed-3", "e1/s1/a1/seed-1", "e1/s1/a2/seed-3", "e1/s1/a2/seed-1",
-                             "e1/s2/a1/seed-3", "e1/s2/a1/seed-1", "e1/s2/a2/seed-3", "e1/s2/a2/seed-1",
-                             "e2/s1/a1/seed-3", "e2/s1/a1/seed-1", "e2/s1/a2/seed-3", "e2/s1/a2/seed-1",
-                             "e2/s2/a1/seed-3", "e2/s2/a1/seed-1", "e2/s2/a2/seed-3", "e2/s2/a2/seed-1"}));
+  const std::vector<GridRun> runs = ExpandGrid(Spec({{"seeds", {3, 1}},
+                                                     {"envs", {"e1", "e2"}},
+                                                     {"settings", {{{"label", "s1"}}, {{"label", "s2"}}}},
+                                                     {"algos", {"a1", "a2"}}}),
+                                               kBase);
+  EXPECT_EQ(Names(runs),
+            (std::vector<std::string>{"e1/s1/a1/seed-3", "e1/s1/a1/seed-1", "e1/s1/a2/seed-3", "e1/s1/a2/seed-1",
+                                      "e1/s2/a1/seed-3", "e1/s2/a1/seed-1", "e1/s2/a2/seed-3", "e1/s2/a2/seed-1",
+                                      "e2/s1/a1/seed-3", "e2/s1/a1/seed-1", "e2/s1/a2/seed-3", "e2/s1/a2/seed-1",
+                                      "e2/s2/a1/seed-3", "e2/s2/a1/seed-1", "e2/s2/a2/seed-3", "e2/s2/a2/seed-1"}));
   const GridRun& r = runs[13];  // e2/s2/a1/seed-1
   EXPECT_EQ(r.env, "e2");
   EXPECT_EQ(r.algo, "a1");
@@ -84,11 +81,10 @@ TEST(GridSpec, LayoutWithoutSettings) {
 }
 
 TEST(GridSpec, EntrySeedsReplaceTheSpecSeeds) {
-  const std::vector<GridRun> runs = ExpandGrid(
-      Spec({{"seeds", {0, 1, 2}},
-            {"envs", {{{"name", "cartsafe"}, {"seeds", {5}}}, "gridnav"}},
-            {"algos", {"ppo", {{"name", "focops"}, {"seeds", {8, 9}}}}}}),
-      kBase);
+  const std::vector<GridRun> runs = ExpandGrid(Spec({{"seeds", {0, 1, 2}},
+                                                     {"envs", {{{"name", "cartsafe"}, {"seeds", {5}}}, "gridnav"}},
+                                                     {"algos", {"ppo", {{"name", "focops"}, {"seeds", {8, 9}}}}}}),
+                                               kBase);
   std::vector<std::string> names;
   for (const GridRun& r : runs) names.push_back(r.name);
   EXPECT_EQ(names, (std::vector<std::string>{"cartsafe/ppo/seed-5", "cartsafe/focops/seed-8", "cartsafe/focops/seed-9",
@@ -98,7 +94,8 @@ TEST(GridSpec, EntrySeedsReplaceTheSpecSeeds) {
 }
 
 TEST(GridSpec, LayoutWithSettings) {
-  const std::vector<GridRun> runs = ExpandGrid(Spec({{"settings", {{{"label", "gamma=0.9"}, {"set", {{"gamma", 0.9}}}}}}}), kBase);
+  const std::vector<GridRun> runs =
+      ExpandGrid(Spec({{"settings", {{{"label", "gamma=0.9"}, {"set", {{"gamma", 0.9}}}}}}}), kBase);
   ASSERT_EQ(runs.size(), 1u);
   EXPECT_EQ(runs[0].dir, fs::path("/grid/cartsafe/gamma=0.9/ppo/seed-0"));
   EXPECT_EQ(runs[0].name, "cartsafe/gamma=0.9/ppo/seed-0");
@@ -106,10 +103,10 @@ TEST(GridSpec, LayoutWithSettings) {
 }
 
 TEST(GridSpec, LabelsDefaultToNames) {
-  const std::vector<GridRun> runs = ExpandGrid(
-      Spec({{"envs", {{{"name", "hopper_speed"}, {"label", "hopper-indicator"}}}},
-            {"algos", {{{"name", "ppo"}}, {{"name", "ppo"}, {"label", "ppo-b"}}, "focops"}}}),
-      kBase);
+  const std::vector<GridRun> runs =
+      ExpandGrid(Spec({{"envs", {{{"name", "hopper_speed"}, {"label", "hopper-indicator"}}}},
+                       {"algos", {{{"name", "ppo"}}, {{"name", "ppo"}, {"label", "ppo-b"}}, "focops"}}}),
+                 kBase);
   EXPECT_EQ(Names(runs), (std::vector<std::string>{"hopper-indicator/ppo/seed-0", "hopper-indicator/ppo-b/seed-0",
                                                    "hopper-indicator/focops/seed-0"}));
   for (const GridRun& r : runs) EXPECT_EQ(r.env, "hopper_speed");  // the label names the folder only
@@ -117,18 +114,23 @@ TEST(GridSpec, LabelsDefaultToNames) {
 }
 
 TEST(GridSpec, OverridesApplyCommonThenEnvThenSettingThenAlgo) {
-  const std::vector<GridRun> runs = ExpandGrid(
-      Spec({{"set", {{"gamma", 0.9}, {"iterations", 2}}},
-            {"envs", {{{"name", "cartsafe"}, {"set", {{"gamma", 0.8}, {"env.time_limit", 50}}}}}},
-            {"settings", {{{"label", "s"}, {"set", {{"gamma", 0.7}}}}}},
-            {"algos", {{{"name", "ppo"}, {"set", {{"gamma", 0.6}, {"algo.clip", 0.1}}}}, "focops"}}}),
-      kBase);
+  const std::vector<GridRun> runs =
+      ExpandGrid(Spec({{"set", {{"gamma", 0.9}, {"iterations", 2}}},
+                       {"envs", {{{"name", "cartsafe"}, {"set", {{"gamma", 0.8}, {"env.time_limit", 50}}}}}},
+                       {"settings", {{{"label", "s"}, {"set", {{"gamma", 0.7}}}}}},
+                       {"algos", {{{"name", "ppo"}, {"set", {{"gamma", 0.6}, {"algo.clip", 0.1}}}}, "focops"}}}),
+                 kBase);
   ASSERT_EQ(runs.size(), 2u);
   // train applies --set in this order, so a later entry wins
-  EXPECT_EQ(runs[0].sets, (Sets{{"gamma", 0.9}, {"iterations", 2}, {"env.time_limit", 50}, {"gamma", 0.8},
-                                {"gamma", 0.7}, {"algo.clip", 0.1}, {"gamma", 0.6}}));
-  EXPECT_EQ(runs[1].sets, (Sets{{"gamma", 0.9}, {"iterations", 2}, {"env.time_limit", 50}, {"gamma", 0.8},
-                                {"gamma", 0.7}}));
+  EXPECT_EQ(runs[0].sets, (Sets{{"gamma", 0.9},
+                                {"iterations", 2},
+                                {"env.time_limit", 50},
+                                {"gamma", 0.8},
+                                {"gamma", 0.7},
+                                {"algo.clip", 0.1},
+                                {"gamma", 0.6}}));
+  EXPECT_EQ(runs[1].sets,
+            (Sets{{"gamma", 0.9}, {"iterations", 2}, {"env.time_limit", 50}, {"gamma", 0.8}, {"gamma", 0.7}}));
 }
 
 TEST(GridSpec, RelativeOutIsTakenFromTheBase) {
@@ -177,13 +179,15 @@ TEST(GridSpec, RefusesBadSeeds) {
   ExpectRefused(Spec({{"seeds", {1.5}}}), {"seed 1.5 is not a non-negative integer"});
   ExpectRefused(Spec({{"seeds", {"2"}}}), {"seed \"2\" is not a non-negative integer"});
   ExpectRefused(Spec({{"seeds", {1, 2, 1}}}), {"seed 1", "twice"});  // both would share one directory
-  ExpectRefused(Spec({{"algos", {{{"name", "ppo"}, {"seeds", json::array()}}}}}), {"algos[0]: \"seeds\" must be a non-empty"});
+  ExpectRefused(Spec({{"algos", {{{"name", "ppo"}, {"seeds", json::array()}}}}}),
+                {"algos[0]: \"seeds\" must be a non-empty"});
   ExpectRefused(Spec({{"algos", {{{"name", "ppo"}, {"seeds", {4, 4}}}}}}), {"seed 4", "twice"});
 }
 
 TEST(GridSpec, RefusesUnknownKeys) {
   ExpectRefused(Spec({{"seed", {1}}}), {"unknown key \"seed\""});
-  ExpectRefused(Spec({{"algos", {{{"name", "ppo"}, {"sets", json::object()}}}}}), {"algos[0] has unknown key \"sets\""});
+  ExpectRefused(Spec({{"algos", {{{"name", "ppo"}, {"sets", json::object()}}}}}),
+                {"algos[0] has unknown key \"sets\""});
   ExpectRefused(Spec({{"settings", {{{"label", "s"}, {"name", "x"}, {"lable", "t"}}}}}),
                 {"settings[0] has unknown key \"lable\""});
 }
@@ -221,14 +225,16 @@ TEST(GridSpec, RefusesASettingWithoutLabel) {
 
 TEST(GridSpec, RefusesSeedInsideSet) {
   ExpectRefused(Spec({{"set", {{"seed", 3}}}}), {"\"seed\" comes from \"seeds\", not \"set\""});
-  ExpectRefused(Spec({{"algos", {{{"name", "ppo"}, {"set", {{"seed", 3}}}}}}}), {"algos[0]", "\"seed\" comes from \"seeds\""});
+  ExpectRefused(Spec({{"algos", {{{"name", "ppo"}, {"set", {{"seed", 3}}}}}}}),
+                {"algos[0]", "\"seed\" comes from \"seeds\""});
   ExpectRefused(Spec({{"settings", {{{"label", "s"}, {"set", {{"seed", 3}}}}}}}), {"settings[0]", "\"seed\""});
 }
 
 TEST(GridSpec, RefusesASetThatIsNotAnObject) {
   ExpectRefused(Spec({{"set", {1, 2}}}), {"\"set\" must be an object of --set keys"});
   ExpectRefused(Spec({{"set", "gamma=0.9"}}), {"\"set\" must be an object of --set keys"});
-  ExpectRefused(Spec({{"envs", {{{"name", "cartsafe"}, {"set", "gamma=0.9"}}}}}), {"envs[0]: \"set\" must be an object"});
+  ExpectRefused(Spec({{"envs", {{{"name", "cartsafe"}, {"set", "gamma=0.9"}}}}}),
+                {"envs[0]: \"set\" must be an object"});
 }
 
 TEST(GridSpec, StateFollowsTheRunDirectory) {

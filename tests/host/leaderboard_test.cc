@@ -53,9 +53,16 @@ struct RunSpec {
   std::optional<std::string> cost_label;  // resolved.cost_label (ABI 1.2); none: a run from before
   json algo_config = {{"lambda", 1.5}, {"epochs", 10}};
   uint64_t seed = 0;
-  json host = {{"checkpoint_every", 1}, {"cost_gamma", 0.99}, {"cost_limit", 25.0}, {"gamma", 0.99},
-               {"hidden_sizes", {64, 64}}, {"iterations", 4}, {"policy_lr", 0.0003}, {"steps_per_iteration", 1000},
-               {"threads", 1}, {"trace_iterations", json::array()}};
+  json host = {{"checkpoint_every", 1},
+               {"cost_gamma", 0.99},
+               {"cost_limit", 25.0},
+               {"gamma", 0.99},
+               {"hidden_sizes", {64, 64}},
+               {"iterations", 4},
+               {"policy_lr", 0.0003},
+               {"steps_per_iteration", 1000},
+               {"threads", 1},
+               {"trace_iterations", json::array()}};
   double cost_limit = 25.0, cost_gamma = 0.99;  // resolved
   Values ret, cost;
   // summary numbers
@@ -76,13 +83,20 @@ void WriteRun(const fs::path& dir, const RunSpec& s) {
   ordered_json config{{"format", "safe-rl-bench run 1"}, {"host_commit", s.host_commit}};
   if (!s.machine.is_null()) config["machine"] = s.machine;
   config["abi"] = "1.1";
-  config["algo"] = {{"name", s.algo}, {"plugin", s.algo}, {"plugin_version", s.algo_version},
-                    {"library", "srl_" + s.algo + ".so"}, {"config", s.algo_config}};
-  config["env"] = {{"name", s.env}, {"plugin", "classic"}, {"plugin_version", s.env_version},
-                   {"library", "srl_classic.so"}, {"config", s.env_config}};
+  config["algo"] = {{"name", s.algo},
+                    {"plugin", s.algo},
+                    {"plugin_version", s.algo_version},
+                    {"library", "srl_" + s.algo + ".so"},
+                    {"config", s.algo_config}};
+  config["env"] = {{"name", s.env},
+                   {"plugin", "classic"},
+                   {"plugin_version", s.env_version},
+                   {"library", "srl_classic.so"},
+                   {"config", s.env_config}};
   config["host"] = host;
   config["resolved"] = {{"cost_limit", s.cost_limit}, {"cost_gamma", s.cost_gamma}, {"obs_dim", 4},
-                        {"action_space", "discrete"}, {"action_size", 2}, {"time_limit", 100}, {"policy_params", 4610}};
+                        {"action_space", "discrete"}, {"action_size", 2},           {"time_limit", 100},
+                        {"policy_params", 4610}};
   if (s.cost_label) config["resolved"]["cost_label"] = *s.cost_label;
   WriteText(dir / "config.json", config.dump(2) + "\n");
   fs::create_directories(dir / "checkpoint");
@@ -134,8 +148,8 @@ void WriteRun(const fs::path& dir, const RunSpec& s) {
   summary["env_config"] = s.env_config;
   summary["cost_limit"] = s.cost_limit;
   summary["cost_gamma"] = s.cost_gamma;
-  for (const char* key : {"Metrics/EpRet", "Metrics/EpCost", "Metrics/EpCostSum", "Metrics/EpLen", "Train/CostReturn",
-                          "Train/KL"}) {
+  for (const char* key :
+       {"Metrics/EpRet", "Metrics/EpCost", "Metrics/EpCostSum", "Metrics/EpLen", "Train/CostReturn", "Train/KL"}) {
     summary["final"][key] = last.contains(key) ? last[key] : ordered_json(nullptr);
   }
   summary["cumulative_violation"] = s.cumulative_violation;
@@ -154,9 +168,8 @@ void WriteRun(const fs::path& dir, const RunSpec& s) {
 class LeaderboardTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    root_ = fs::temp_directory_path() /
-            ("srl-leaderboard-test-" + std::to_string(::getpid()) + "-" +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    root_ = fs::temp_directory_path() / ("srl-leaderboard-test-" + std::to_string(::getpid()) + "-" +
+                                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(root_);
     fs::create_directories(root_);
   }
@@ -171,11 +184,11 @@ RunSpec GroupASeed(uint64_t seed) {
   RunSpec s;
   s.seed = seed;
   if (seed == 0) {
-    s.ret = {1, 2, 10, 20};  // last 2: 15
+    s.ret = {1, 2, 10, 20};   // last 2: 15
     s.cost = {5, 5, 30, 10};  // last 2: 20 (within the limit 25)
     s.cumulative_violation = 5, s.violation_rate = 0.25, s.cost_rate = 0.1, s.wall_time_s = 10, s.env_steps_per_s = 400;
   } else if (seed == 1) {
-    s.ret = {std::nullopt, std::nullopt, std::nullopt, 7};  // no episode ended before iteration 4: 7
+    s.ret = {std::nullopt, std::nullopt, std::nullopt, 7};    // no episode ended before iteration 4: 7
     s.cost = {std::nullopt, std::nullopt, std::nullopt, 40};  // 40: above the limit
     s.cumulative_violation = 30, s.violation_rate = 0.5, s.cost_rate = 0.4, s.wall_time_s = 20, s.env_steps_per_s = 200;
     s.host["threads"] = 4;  // neutral keys: same group
@@ -183,7 +196,7 @@ RunSpec GroupASeed(uint64_t seed) {
     s.host["checkpoint_every"] = 2;
     s.machine = nullptr;
   } else {
-    s.ret = {3, 3, 4, 6};  // 5
+    s.ret = {3, 3, 4, 6};     // 5
     s.cost = {1, 1, 24, 26};  // 25: exactly at the limit counts as within
     s.cumulative_violation = 1, s.violation_rate = 0.25, s.cost_rate = 0.2, s.wall_time_s = 30, s.env_steps_per_s = 150;
     s.total_env_steps = 4600;
@@ -218,7 +231,8 @@ struct Fixture {
 
 Fixture WriteFixture(const fs::path& root) {
   Fixture f;
-  f.a0 = root / "a" / "lam1.5" / "seed-0", f.a1 = root / "a" / "lam1.5" / "seed-1", f.a2 = root / "a" / "lam1.5" / "seed-2";
+  f.a0 = root / "a" / "lam1.5" / "seed-0", f.a1 = root / "a" / "lam1.5" / "seed-1",
+  f.a2 = root / "a" / "lam1.5" / "seed-2";
   WriteRun(f.a0, GroupASeed(0));
   WriteRun(f.a1, GroupASeed(1));
   WriteRun(f.a2, GroupASeed(2));
@@ -474,7 +488,8 @@ TEST_F(LeaderboardTest, LeavesOutUnfinishedCorruptAndDuplicateRuns) {
   const json& excluded = board["excluded"];
   ASSERT_EQ(excluded.size(), f.left_out.size()) << excluded.dump(2);
   for (const auto& [dir, reason] : f.left_out) {
-    const auto it = std::find_if(excluded.begin(), excluded.end(), [&](const json& e) { return e["dir"] == dir.string(); });
+    const auto it =
+        std::find_if(excluded.begin(), excluded.end(), [&](const json& e) { return e["dir"] == dir.string(); });
     ASSERT_NE(it, excluded.end()) << dir;
     EXPECT_NE((*it)["reason"].get<std::string>().find(reason), std::string::npos)
         << dir << ": " << (*it)["reason"] << " lacks " << reason;
@@ -544,7 +559,7 @@ TEST_F(LeaderboardTest, WindowOptionApplies) {
   EXPECT_EQ(Doubles(g["final_return"]["per_seed"]), (std::vector<double>{20, 7, 6}));  // each seed's last row
   EXPECT_EQ(Doubles(g["final_cost"]["per_seed"]), (std::vector<double>{10, 40, 26}));
   EXPECT_DOUBLE_EQ(g["within_limit_share"].get<double>(), 1.0 / 3.0);  // 10 <= 25; 40, 26 > 25
-  EXPECT_EQ(board["excluded"].size(), 7u);  // seed-3..9 (the duplicate is in another folder)
+  EXPECT_EQ(board["excluded"].size(), 7u);                             // seed-3..9 (the duplicate is in another folder)
 }
 
 TEST_F(LeaderboardTest, BootstrapOptionsApply) {
@@ -591,10 +606,12 @@ TEST_F(LeaderboardTest, OnlyNonNeutralSettingsSplitAndNameGroups) {
   const json board = BuildLeaderboard(FindRunDirectories({root_}), WindowTwo());
   EXPECT_TRUE(board["excluded"].empty()) << board["excluded"].dump(2);
   ASSERT_EQ(board["groups"].size(), 3u) << board.dump(2);
-  const json* merged = FindGroup(board, "indicator", "ppo_lagrangian", "algo.extra=(unset),host.steps_per_iteration=1000");
+  const json* merged =
+      FindGroup(board, "indicator", "ppo_lagrangian", "algo.extra=(unset),host.steps_per_iteration=1000");
   ASSERT_NE(merged, nullptr) << board.dump(2);
   EXPECT_EQ((*merged)["seed_list"], json({0, 1}));
-  EXPECT_NE(FindGroup(board, "indicator", "ppo_lagrangian", "algo.extra=(unset),host.steps_per_iteration=2000"), nullptr);
+  EXPECT_NE(FindGroup(board, "indicator", "ppo_lagrangian", "algo.extra=(unset),host.steps_per_iteration=2000"),
+            nullptr);
   EXPECT_NE(FindGroup(board, "indicator", "ppo_lagrangian", "algo.extra=true,host.steps_per_iteration=1000"), nullptr);
 }
 
@@ -605,11 +622,13 @@ TEST_F(LeaderboardTest, MarkdownHasAHeaderARowPerGroupAndTheLeftOutRuns) {
   std::vector<std::string> lines;
   std::istringstream in(md);
   for (std::string line; std::getline(in, line);) lines.push_back(line);
-  const auto header = std::find_if(lines.begin(), lines.end(), [](const std::string& l) { return l.rfind("| env |", 0) == 0; });
+  const auto header =
+      std::find_if(lines.begin(), lines.end(), [](const std::string& l) { return l.rfind("| env |", 0) == 0; });
   ASSERT_NE(header, lines.end()) << md;
-  EXPECT_EQ(*header,
-            "| env | cost | algo | setting | limit | seeds | final return | final cost | within limit | violation rate | "
-            "cum. violation | steps/s |");
+  EXPECT_EQ(
+      *header,
+      "| env | cost | algo | setting | limit | seeds | final return | final cost | within limit | violation rate | "
+      "cum. violation | steps/s |");
   ASSERT_NE(header + 1, lines.end());
   EXPECT_EQ(header[1], "|---|---|---|---|---|---|---|---|---|---|---|---|");
   int rows = 0;
@@ -627,7 +646,8 @@ TEST_F(LeaderboardTest, MarkdownHasAHeaderARowPerGroupAndTheLeftOutRuns) {
   const auto left = std::find(lines.begin(), lines.end(), "Left out:");
   ASSERT_NE(left, lines.end()) << md;
   for (const auto& [dir, reason] : f.left_out) {
-    EXPECT_NE(std::find_if(left, lines.end(), [&](const std::string& l) { return l.rfind("- `" + dir.string() + "`: ", 0) == 0; }),
+    EXPECT_NE(std::find_if(left, lines.end(),
+                           [&](const std::string& l) { return l.rfind("- `" + dir.string() + "`: ", 0) == 0; }),
               lines.end())
         << dir;
   }
@@ -661,8 +681,8 @@ class SchemaValidator {
     if (type == "string") return v.is_string();
     if (type == "number") return v.is_number();
     if (type == "integer") {
-      return v.is_number_integer() || (v.is_number_float() && std::isfinite(v.get<double>()) &&
-                                       std::floor(v.get<double>()) == v.get<double>());
+      return v.is_number_integer() ||
+             (v.is_number_float() && std::isfinite(v.get<double>()) && std::floor(v.get<double>()) == v.get<double>());
     }
     throw std::runtime_error("unknown type " + type);
   }
@@ -681,22 +701,25 @@ class SchemaValidator {
         const std::string ref = arg.get<std::string>();
         if (ref.rfind("#/$defs/", 0) != 0) throw std::runtime_error("unsupported $ref " + ref);
         const std::string name = ref.substr(8);
-        if (!root_.contains("$defs") || !root_["$defs"].contains(name)) throw std::runtime_error("dangling $ref " + ref);
+        if (!root_.contains("$defs") || !root_["$defs"].contains(name))
+          throw std::runtime_error("dangling $ref " + ref);
         Check(root_["$defs"][name], v, at, errors);
       } else if (keyword == "type") {
-        const std::vector<std::string> types = arg.is_string() ? std::vector<std::string>{arg.get<std::string>()}
-                                                               : arg.get<std::vector<std::string>>();
+        const std::vector<std::string> types =
+            arg.is_string() ? std::vector<std::string>{arg.get<std::string>()} : arg.get<std::vector<std::string>>();
         if (std::none_of(types.begin(), types.end(), [&](const std::string& t) { return HasType(v, t); })) {
           errors.push_back(at + ": " + v.dump() + " is not of type " + arg.dump());
         }
       } else if (keyword == "const") {
         if (v != arg) errors.push_back(at + ": " + v.dump() + " is not " + arg.dump());
       } else if (keyword == "enum") {
-        if (std::find(arg.begin(), arg.end(), v) == arg.end()) errors.push_back(at + ": " + v.dump() + " not in " + arg.dump());
+        if (std::find(arg.begin(), arg.end(), v) == arg.end())
+          errors.push_back(at + ": " + v.dump() + " not in " + arg.dump());
       } else if (keyword == "required") {
         if (!v.is_object()) continue;
         for (const json& k : arg) {
-          if (!v.contains(k.get<std::string>())) errors.push_back(at + ": lacks required \"" + k.get<std::string>() + "\"");
+          if (!v.contains(k.get<std::string>()))
+            errors.push_back(at + ": lacks required \"" + k.get<std::string>() + "\"");
         }
       } else if (keyword == "properties") {
         if (!v.is_object()) continue;
@@ -721,7 +744,8 @@ class SchemaValidator {
       } else if (keyword == "minimum" || keyword == "maximum") {
         if (!v.is_number()) continue;
         const double x = v.get<double>(), bound = arg.get<double>();
-        if (keyword == "minimum" ? x < bound : x > bound) errors.push_back(at + ": " + v.dump() + " violates " + keyword);
+        if (keyword == "minimum" ? x < bound : x > bound)
+          errors.push_back(at + ": " + v.dump() + " violates " + keyword);
       } else {
         throw std::runtime_error(at + ": the validator does not support \"" + keyword + "\"");
       }
@@ -759,27 +783,38 @@ TEST_F(LeaderboardTest, SchemaValidatorRejectsBrokenLeaderboards) {
   const SchemaValidator validator(LoadSchema());
   const json board = BuildLeaderboard(FindRunDirectories({root_}), WindowTwo());
   ASSERT_TRUE(validator.Validate(board).empty());
-  const auto rejects = [&](const std::string& what, const std::function<void(json&)>& edit, const std::string& message) {
+  const auto rejects = [&](const std::string& what, const std::function<void(json&)>& edit,
+                           const std::string& message) {
     json broken = board;
     edit(broken);
     const auto errors = validator.Validate(broken);
     EXPECT_FALSE(errors.empty()) << what;
     EXPECT_NE(Joined(errors).find(message), std::string::npos) << what << ":\n" << Joined(errors);
   };
-  rejects("no window", [](json& b) { b.erase("window"); }, "$: lacks required \"window\"");
-  rejects("no ci95", [](json& b) { b["groups"][1]["final_cost"].erase("ci95"); },
-          "$.groups[1].final_cost: lacks required \"ci95\"");
-  rejects("no machines", [](json& b) { b["groups"][0]["provenance"].erase("machines"); }, "lacks required \"machines\"");
-  rejects("other format", [](json& b) { b["format"] = "safe-rl-bench leaderboard 1"; }, "$.format");
-  rejects("no comparisons", [](json& b) { b.erase("comparisons"); }, "$: lacks required \"comparisons\"");
-  rejects("seeds as text", [](json& b) { b["groups"][0]["seeds"] = "3"; }, "$.groups[0].seeds");
-  rejects("fractional seed", [](json& b) { b["groups"][0]["seed_list"][0] = 0.5; }, "$.groups[0].seed_list[0]");
-  rejects("three-sided interval", [](json& b) { b["groups"][0]["final_return"]["ci95"].push_back(1.0); }, "maxItems");
-  rejects("share above 1", [](json& b) { b["groups"][0]["within_limit_share"] = 1.5; }, "violates maximum");
-  rejects("undocumented field", [](json& b) { b["groups"][0]["extra"] = 1; }, "$.groups[0].extra: not allowed");
-  rejects("reason missing", [](json& b) { b["excluded"][0].erase("reason"); }, "$.excluded[0]: lacks required \"reason\"");
+  rejects(
+      "no window", [](json& b) { b.erase("window"); }, "$: lacks required \"window\"");
+  rejects(
+      "no ci95", [](json& b) { b["groups"][1]["final_cost"].erase("ci95"); },
+      "$.groups[1].final_cost: lacks required \"ci95\"");
+  rejects(
+      "no machines", [](json& b) { b["groups"][0]["provenance"].erase("machines"); }, "lacks required \"machines\"");
+  rejects(
+      "other format", [](json& b) { b["format"] = "safe-rl-bench leaderboard 1"; }, "$.format");
+  rejects(
+      "no comparisons", [](json& b) { b.erase("comparisons"); }, "$: lacks required \"comparisons\"");
+  rejects(
+      "seeds as text", [](json& b) { b["groups"][0]["seeds"] = "3"; }, "$.groups[0].seeds");
+  rejects(
+      "fractional seed", [](json& b) { b["groups"][0]["seed_list"][0] = 0.5; }, "$.groups[0].seed_list[0]");
+  rejects(
+      "three-sided interval", [](json& b) { b["groups"][0]["final_return"]["ci95"].push_back(1.0); }, "maxItems");
+  rejects(
+      "share above 1", [](json& b) { b["groups"][0]["within_limit_share"] = 1.5; }, "violates maximum");
+  rejects(
+      "undocumented field", [](json& b) { b["groups"][0]["extra"] = 1; }, "$.groups[0].extra: not allowed");
+  rejects(
+      "reason missing", [](json& b) { b["excluded"][0].erase("reason"); }, "$.excluded[0]: lacks required \"reason\"");
 }
-
 
 // Two algorithms on one task (and a third group on another limit): the reference's gain in
 // final return over the baseline, its interval and the probability of improvement, by hand.
@@ -818,8 +853,10 @@ TEST_F(LeaderboardTest, ComparesTheReferenceWithEachBaselineOnTheSameTask) {
   const SchemaValidator validator(LoadSchema());
   EXPECT_TRUE(validator.Validate(board).empty()) << Joined(validator.Validate(board));
   const std::string md = LeaderboardMarkdown(board);
-  EXPECT_NE(md.find("| toy | indicator | 25.00 | ppo_lagrangian | default | 2/2 | 30.0 [20.0, 40.0] | 1.00 | no | yes |"),
-            std::string::npos) << md;
+  EXPECT_NE(
+      md.find("| toy | indicator | 25.00 | ppo_lagrangian | default | 2/2 | 30.0 [20.0, 40.0] | 1.00 | no | yes |"),
+      std::string::npos)
+      << md;
 
   o.reference = "trpo_lagrangian";  // no run of it
   try {

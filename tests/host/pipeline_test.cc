@@ -15,8 +15,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-const std::string kShort =
-    " --iterations 4 --set steps_per_iteration=512 --set critic_epochs=2 --set algo.epochs=2 ";
+const std::string kShort = " --iterations 4 --set steps_per_iteration=512 --set critic_epochs=2 --set algo.epochs=2 ";
 
 json ReadJson(const fs::path& p) { return json::parse(ReadText(p)); }
 
@@ -106,8 +105,9 @@ TEST(Pipeline, HopperIsDeterministicAcrossThreadCounts) {
 
 TEST(Pipeline, ResumeReproducesAnUninterruptedRun) {
   TempDir dir;
-  const std::string args = "--algo ppo --env cartsafe --seed 3 --iterations 6 --set steps_per_iteration=512 "
-                           "--set critic_epochs=2 --set algo.epochs=2 ";
+  const std::string args =
+      "--algo ppo --env cartsafe --seed 3 --iterations 6 --set steps_per_iteration=512 "
+      "--set critic_epochs=2 --set algo.epochs=2 ";
   const std::string whole = dir / "whole", parts = dir / "parts";
   ASSERT_EQ(RunCli(args + "--out '" + whole + "'").code, 0);
 
@@ -144,8 +144,9 @@ std::vector<int> EpochsColumn(const fs::path& run) {
 // with no early stop that is algo.epochs, the same as a fixed schedule of that many passes.
 TEST(Pipeline, CriticsFollowThePolicyEpochs) {
   TempDir dir;
-  const std::string run = " --algo ppo --env cartsafe --iterations 3 --set steps_per_iteration=512 "
-                          "--set algo.epochs=3 --set algo.target_kl=1000 ";
+  const std::string run =
+      " --algo ppo --env cartsafe --iterations 3 --set steps_per_iteration=512 "
+      "--set algo.epochs=3 --set algo.target_kl=1000 ";
   ASSERT_EQ(RunCli(run + "--out '" + (dir / "follow") + "'").code, 0);
   ASSERT_EQ(RunCli(run + "--set critic_schedule=fixed --set critic_epochs=3 --out '" + (dir / "fixed3") + "'").code, 0);
   ASSERT_EQ(RunCli(run + "--set critic_schedule=fixed --set critic_epochs=4 --out '" + (dir / "fixed4") + "'").code, 0);
@@ -157,8 +158,9 @@ TEST(Pipeline, CriticsFollowThePolicyEpochs) {
 // FOCOPS's KL early stop cuts the critics' passes too (the reference code's single loop).
 TEST(Pipeline, FocopsEarlyStopCutsTheCriticPasses) {
   TempDir dir;
-  const std::string run = " --algo focops --env cartsafe --iterations 3 --set steps_per_iteration=512 "
-                          "--set algo.delta=0.0001 ";
+  const std::string run =
+      " --algo focops --env cartsafe --iterations 3 --set steps_per_iteration=512 "
+      "--set algo.delta=0.0001 ";
   ASSERT_EQ(RunCli(run + "--out '" + (dir / "follow") + "'").code, 0);
   ASSERT_EQ(RunCli(run + "--set critic_schedule=fixed --out '" + (dir / "fixed") + "'").code, 0);
   ASSERT_LT(EpochsColumn(dir / "follow").front(), 10);
@@ -171,7 +173,8 @@ TEST(Pipeline, FocopsEarlyStopCutsTheCriticPasses) {
 // An algorithm with no epoch count (one trust-region step) gets critic_epochs passes.
 TEST(Pipeline, CriticsOfATrustRegionStepTakeCriticEpochs) {
   TempDir dir;
-  const std::string run = " --algo cpo --env cartsafe --iterations 2 --set steps_per_iteration=512 --set critic_epochs=3 ";
+  const std::string run =
+      " --algo cpo --env cartsafe --iterations 2 --set steps_per_iteration=512 --set critic_epochs=3 ";
   ASSERT_EQ(RunCli(run + "--out '" + (dir / "follow") + "'").code, 0);
   ASSERT_EQ(RunCli(run + "--set critic_schedule=fixed --out '" + (dir / "fixed") + "'").code, 0);
   EXPECT_EQ(ProgressWithoutTime(dir / "follow"), ProgressWithoutTime(dir / "fixed"));
@@ -185,8 +188,11 @@ double FinalReturn(const fs::path& run) {
 TEST(Pipeline, PpoLearnsCartSafe) {
   TempDir dir;
   // the initial policy (learning rate 0) is the near-uniform random baseline
-  ASSERT_EQ(RunCli("--algo ppo --env cartsafe --seed 1 --iterations 5 --set policy_lr=0 --set critic_schedule=fixed --set critic_epochs=0 --out '" +
-                   (dir / "random") + "'").code, 0);
+  ASSERT_EQ(RunCli("--algo ppo --env cartsafe --seed 1 --iterations 5 --set policy_lr=0 --set critic_schedule=fixed "
+                   "--set critic_epochs=0 --out '" +
+                   (dir / "random") + "'")
+                .code,
+            0);
   const CliResult r = RunCli("--algo ppo --env cartsafe --seed 1 --iterations 25 --out '" + (dir / "ppo") + "'");
   ASSERT_EQ(r.code, 0) << r.err;
   const double random = FinalReturn(dir / "random"), learned = FinalReturn(dir / "ppo");

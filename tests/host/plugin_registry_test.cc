@@ -64,12 +64,14 @@ TEST(PluginRegistry, UnknownNamesSuggestTheClosest) {
 
 TEST(PluginRegistry, RefusesWrongAbiMajor) {
   const std::string file = (kBad / "test_wrong_major.so").string();
-  EXPECT_EQ(LoadError(file), "plugin '" + file + "' was built for ABI 2.0; this host supports ABI " + kHostAbi + " (the major version must match)");
+  EXPECT_EQ(LoadError(file), "plugin '" + file + "' was built for ABI 2.0; this host supports ABI " + kHostAbi +
+                                 " (the major version must match)");
 }
 
 TEST(PluginRegistry, RefusesNewerAbiMinor) {
   const std::string file = (kBad / "test_newer_minor.so").string();
-  EXPECT_EQ(LoadError(file), "plugin '" + file + "' was built for ABI " + kNewerAbi + ", newer than this host's ABI " + kHostAbi + "; update safe-rl-bench");
+  EXPECT_EQ(LoadError(file), "plugin '" + file + "' was built for ABI " + kNewerAbi + ", newer than this host's ABI " +
+                                 kHostAbi + "; update safe-rl-bench");
 }
 
 TEST(PluginRegistry, RefusesLibraryWithoutEntrySymbol) {
@@ -82,7 +84,8 @@ TEST(PluginRegistry, RefusesFilesThatAreNotLibraries) {
 }
 
 TEST(PluginRegistry, RefusesIncompleteDescriptors) {
-  srl_plugin_info info{SRL_ABI_VERSION_MAJOR, 0, sizeof(srl_plugin_info), SRL_KIND_ALGORITHM, "x", "1", "d", 0, nullptr, nullptr};
+  srl_plugin_info info{
+      SRL_ABI_VERSION_MAJOR, 0, sizeof(srl_plugin_info), SRL_KIND_ALGORITHM, "x", "1", "d", 0, nullptr, nullptr};
   EXPECT_THROW(CheckDescriptor(&info, "f"), Error);
   EXPECT_THROW(CheckDescriptor(nullptr, "f"), Error);
   const srl_component component{"x", "d", "{}"};
@@ -105,8 +108,8 @@ TEST(PluginRegistry, RefusesIncompleteDescriptors) {
 // reports) and refuses it by value.
 TEST(PluginRegistry, RefusesKindsOutsideTheEnumeration) {
   const srl_component component{"x", "d", "{}"};
-  srl_plugin_info info{SRL_ABI_VERSION_MAJOR, 0, sizeof(srl_plugin_info), SRL_KIND_ALGORITHM, "x", "1", "d", 1,
-                       &component, nullptr};
+  srl_plugin_info info{
+      SRL_ABI_VERSION_MAJOR, 0, sizeof(srl_plugin_info), SRL_KIND_ALGORITHM, "x", "1", "d", 1, &component, nullptr};
   const uint32_t raw = 3355443199u;  // outside the range of srl_plugin_kind's values
   std::memcpy(&info.kind, &raw, sizeof(raw));
   try {
@@ -121,7 +124,8 @@ TEST(PluginRegistry, RefusesKindsOutsideTheEnumeration) {
     CheckEnvSpec(spec, "e");
     FAIL();
   } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "environment 'e' reports an invalid spec: action_kind -939524097 is neither Box nor Discrete");
+    EXPECT_STREQ(e.what(),
+                 "environment 'e' reports an invalid spec: action_kind -939524097 is neither Box nor Discrete");
   }
 }
 
@@ -144,8 +148,16 @@ TEST(PluginRegistry, ReadsTheCostLabelOnlyWhereTheSpecHasOne) {
 TEST(PluginRegistry, RefusesNamesThatAreNotPlainOrRepeated) {
   const srl_algo_api api{sizeof(srl_algo_api), nullptr, nullptr, nullptr, nullptr, nullptr};
   const auto message = [&](const char* plugin, std::vector<srl_component> components) {
-    const srl_plugin_info info{SRL_ABI_VERSION_MAJOR, 0, sizeof(srl_plugin_info), SRL_KIND_ALGORITHM, plugin, "1", "d",
-                               static_cast<uint32_t>(components.size()), components.data(), &api};
+    const srl_plugin_info info{SRL_ABI_VERSION_MAJOR,
+                               0,
+                               sizeof(srl_plugin_info),
+                               SRL_KIND_ALGORITHM,
+                               plugin,
+                               "1",
+                               "d",
+                               static_cast<uint32_t>(components.size()),
+                               components.data(),
+                               &api};
     try {
       CheckDescriptor(&info, "f");
     } catch (const Error& e) {
@@ -176,7 +188,6 @@ TEST(PluginRegistry, DirectoryScanRecordsRefusalsAndKeepsGoodPlugins) {
   EXPECT_NO_THROW(registry.Find(SRL_KIND_ENVIRONMENT, "bad_env"));
   EXPECT_NO_THROW(registry.Find(SRL_KIND_ALGORITHM, "ppo"));
 }
-
 
 // Discovery survives odd files: a symlink loop and a text file named .so in a plugin folder,
 // a library with an unresolved symbol (refused at load, with the loader's reason), and a

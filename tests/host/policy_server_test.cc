@@ -13,7 +13,9 @@ namespace {
 class PolicyServerTest : public ::testing::Test {
  protected:
   PolicyServerTest()
-      : policy_(ActionKind::kGaussian, 3, 2, {8}, -0.5), optimizer_(policy_.num_params()), rng_(5),
+      : policy_(ActionKind::kGaussian, 3, 2, {8}, -0.5),
+        optimizer_(policy_.num_params()),
+        rng_(5),
         server_(policy_, optimizer_, rng_) {
     Rng init(1);
     policy_.Initialize(init);

@@ -18,8 +18,8 @@ using nlohmann::json;
 // steps cut by the time limit, then a 1-step episode that terminates.
 Rollout HandMadeBatch() {
   Rollout r;
-  r.fates = {EpisodeFate::kRunning,   EpisodeFate::kTerminated, EpisodeFate::kRunning,   EpisodeFate::kBatchEnd,
-             EpisodeFate::kRunning,   EpisodeFate::kRunning,    EpisodeFate::kTimeLimit, EpisodeFate::kTerminated};
+  r.fates = {EpisodeFate::kRunning, EpisodeFate::kTerminated, EpisodeFate::kRunning,   EpisodeFate::kBatchEnd,
+             EpisodeFate::kRunning, EpisodeFate::kRunning,    EpisodeFate::kTimeLimit, EpisodeFate::kTerminated};
   r.metrics.resize(1, 8);
   r.metrics << 1, 2, 3, 5, 10, 20, 30, 7;  // "speed"
   r.costs = {0, 1, 0, 0, 1, 1, 1, 0};
@@ -57,9 +57,10 @@ TEST(Trace, MasksEachTimestepByTheEpisodesStillAlive) {
 
 TEST(TraceCli, WritesTheChosenIterationsOnly) {
   testing::TempDir dir;
-  const testing::CliResult r =
-      testing::RunCli("--algo ppo --env cartsafe --iterations 3 --set steps_per_iteration=700 --set critic_epochs=1 "
-                      "--set algo.epochs=1 --trace-iterations 1,3 --out " + dir / "run");
+  const testing::CliResult r = testing::RunCli(
+      "--algo ppo --env cartsafe --iterations 3 --set steps_per_iteration=700 --set critic_epochs=1 "
+      "--set algo.epochs=1 --trace-iterations 1,3 --out " +
+      dir / "run");
   ASSERT_EQ(r.code, 0) << r.err;
   const std::filesystem::path traces = dir.path() / "run" / "traces";
   EXPECT_TRUE(std::filesystem::exists(traces / "iteration-0001.json"));

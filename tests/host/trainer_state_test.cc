@@ -23,10 +23,8 @@ namespace {
 struct Perturber {
   int touched = 0;
   template <typename T>
-    requires std::is_arithmetic_v<T>
-  void operator()(T& value) {
-    value = static_cast<T>(value + 1), ++touched;
-  }
+  requires std::is_arithmetic_v<T>
+  void operator()(T& value) { value = static_cast<T>(value + 1), ++touched; }
   template <typename T, typename Allocator>
   void operator()(std::vector<T, Allocator>& values) {
     for (T& v : values) v = static_cast<T>(v + 1);

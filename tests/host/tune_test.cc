@@ -12,8 +12,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.h"
-#include "framework/host/error.h"
 #include "framework/experiment/tune_spec.h"
+#include "framework/host/error.h"
 
 namespace srl::testing {
 namespace {
@@ -28,8 +28,9 @@ json Spec(const json& patch = json::object()) {
                {"env", "cartsafe"},
                {"seeds", {0, 1}},
                {"set", {{"iterations", 2}, {"steps_per_iteration", 640}, {"critic_epochs", 1}, {"algo.epochs", 1}}},
-               {"parameters", {{"algo.lambda", {{"min", 0.5}, {"max", 3.0}, {"init", 1.5}}},
-                               {"algo.nu_max", {{"min", 0.5}, {"max", 10.0}, {"init", 2.0}}}}},
+               {"parameters",
+                {{"algo.lambda", {{"min", 0.5}, {"max", 3.0}, {"init", 1.5}}},
+                 {"algo.nu_max", {{"min", 0.5}, {"max", 10.0}, {"init", 2.0}}}}},
                {"max_evaluations", 3}};
   spec.merge_patch(patch);
   return spec;
@@ -149,8 +150,10 @@ TEST(TuneCli, ASignalStopsTheSearchAndLeavesTuneJsonConsistent) {
   TempDir dir;
   const std::string path = LongSearch(dir, json::object());
   const std::string tune_json = dir / "tune/tune.json";
-  const std::string script = "'" + std::string(SRL_CLI_PATH) + "' tune '" + path + "' </dev/null >/dev/null 2>&1 & pid=$!; "
-                             "i=0; while [ $i -lt 600 ] && ! grep -q '\"evaluation\": 2' '" + tune_json +
+  const std::string script = "'" + std::string(SRL_CLI_PATH) + "' tune '" + path +
+                             "' </dev/null >/dev/null 2>&1 & pid=$!; "
+                             "i=0; while [ $i -lt 600 ] && ! grep -q '\"evaluation\": 2' '" +
+                             tune_json +
                              "' 2>/dev/null; do sleep 0.05; i=$((i+1)); done; kill -s TERM $pid; wait $pid; exit $?";
   const int status = std::system(script.c_str());
   ASSERT_TRUE(WIFEXITED(status));

@@ -56,9 +56,8 @@ srl_status Step(srl_env*, const double*, int32_t, srl_step_result* out, srl_erro
   return SRL_OK;
 }
 
-const srl_component kComponents[] = {
-    {"bad_spec", "reports the spec defect its configuration names",
-     R"json({"defect": {"type": "string", "default": "none",
+const srl_component kComponents[] = {{"bad_spec", "reports the spec defect its configuration names",
+                                      R"json({"defect": {"type": "string", "default": "none",
              "choices": ["none", "negative_metrics", "null_metric_name", "inverted_bounds", "non_finite_bounds",
                          "non_finite_limit", "gamma_above_one", "zero_obs", "repeated_metric",
                          "unsafe_metric_name", "unsafe_cost_label"],
@@ -68,7 +67,15 @@ const srl_env_api kApi = {sizeof(srl_env_api), &Create, &Destroy, &Spec, &Reset,
 }  // namespace
 
 extern "C" SRL_EXPORT const srl_plugin_info* srl_get_plugin_info(void) {
-  static const srl_plugin_info info = {SRL_ABI_VERSION_MAJOR, SRL_ABI_VERSION_MINOR, sizeof(srl_plugin_info),
-                                       SRL_KIND_ENVIRONMENT, "bad_spec", "1.0.0", "test", 1, kComponents, &kApi};
+  static const srl_plugin_info info = {SRL_ABI_VERSION_MAJOR,
+                                       SRL_ABI_VERSION_MINOR,
+                                       sizeof(srl_plugin_info),
+                                       SRL_KIND_ENVIRONMENT,
+                                       "bad_spec",
+                                       "1.0.0",
+                                       "test",
+                                       1,
+                                       kComponents,
+                                       &kApi};
   return &info;
 }

@@ -15,7 +15,8 @@ srl_status Create(const char*, const char*, srl_algo** out, srl_error*) {
 void Destroy(srl_algo*) {}
 // leaves the policy unchanged and reports the batch size it saw (a 1.0 field)
 srl_status Update(srl_algo*, const srl_batch* batch, const srl_policy_service*, srl_buffer* stats, srl_error*) {
-  const int n = std::snprintf(stats->data, stats->capacity, "{\"samples\": %lld}", static_cast<long long>(batch->num_samples));
+  const int n =
+      std::snprintf(stats->data, stats->capacity, "{\"samples\": %lld}", static_cast<long long>(batch->num_samples));
   stats->size = static_cast<size_t>(n);
   return SRL_OK;
 }
@@ -33,7 +34,7 @@ const srl_algo_api kApi = {sizeof(srl_algo_api), &Create, &Destroy, &Update, &Sa
 }  // namespace
 
 extern "C" SRL_EXPORT const srl_plugin_info* srl_get_plugin_info(void) {
-  static const srl_plugin_info info = {1, 0, sizeof(srl_plugin_info), SRL_KIND_ALGORITHM, "older_minor", "1.0.0",
-                                       "test", 1, kComponents, &kApi};
+  static const srl_plugin_info info = {
+      1, 0, sizeof(srl_plugin_info), SRL_KIND_ALGORITHM, "older_minor", "1.0.0", "test", 1, kComponents, &kApi};
   return &info;
 }

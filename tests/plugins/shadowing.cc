@@ -18,7 +18,9 @@ srl_status Update(srl_algo*, const srl_batch*, const srl_policy_service*, srl_bu
   std::memcpy(stats->data, "{}", 3);
   return SRL_OK;
 }
-srl_status SaveState(const srl_algo*, srl_buffer* out, srl_error* err) { return Update(nullptr, nullptr, nullptr, out, err); }
+srl_status SaveState(const srl_algo*, srl_buffer* out, srl_error* err) {
+  return Update(nullptr, nullptr, nullptr, out, err);
+}
 srl_status LoadState(srl_algo*, const char*, size_t, srl_error*) { return SRL_OK; }
 
 const srl_component kComponents[] = {{"ppo", "clashes with the bundled ppo", "{}"},
@@ -28,7 +30,15 @@ const srl_algo_api kApi = {sizeof(srl_algo_api), &Create, &Destroy, &Update, &Sa
 }  // namespace
 
 extern "C" SRL_EXPORT const srl_plugin_info* srl_get_plugin_info(void) {
-  static const srl_plugin_info info = {SRL_ABI_VERSION_MAJOR, SRL_ABI_VERSION_MINOR, sizeof(srl_plugin_info),
-                                       SRL_KIND_ALGORITHM, "shadowing", "1.0.0", "test", 2, kComponents, &kApi};
+  static const srl_plugin_info info = {SRL_ABI_VERSION_MAJOR,
+                                       SRL_ABI_VERSION_MINOR,
+                                       sizeof(srl_plugin_info),
+                                       SRL_KIND_ALGORITHM,
+                                       "shadowing",
+                                       "1.0.0",
+                                       "test",
+                                       2,
+                                       kComponents,
+                                       &kApi};
   return &info;
 }

@@ -48,18 +48,17 @@ typedef struct srl_policy_service {
   srl_status (*set_params)(void* ctx, const double* params, srl_error* err);
   /* Per selected sample: log pi_theta(a|s), KL(pi_theta || pi_k) summed over action
    * dimensions, entropy of pi_theta. Any output pointer may be NULL. */
-  srl_status (*evaluate)(void* ctx, const int64_t* indices, int64_t count, double* logp, double* kl,
-                         double* entropy, srl_error* err);
+  srl_status (*evaluate)(void* ctx, const int64_t* indices, int64_t count, double* logp, double* kl, double* entropy,
+                         srl_error* err);
   /* Gradient w.r.t. theta of sum_j (dlogp[j] * logp_j + dkl[j] * kl_j) over the selected
    * samples; `dlogp` or `dkl` may be NULL (treated as zero). Writes num_params doubles. */
-  srl_status (*backward)(void* ctx, const int64_t* indices, int64_t count, const double* dlogp,
-                         const double* dkl, double* grad, srl_error* err);
+  srl_status (*backward)(void* ctx, const int64_t* indices, int64_t count, const double* dlogp, const double* dkl,
+                         double* grad, srl_error* err);
   /* Fisher information of pi_theta at the current theta, averaged over the selected
    * samples, applied to `v`, plus damping * v. While theta = theta_k (as in CPO) this is
    * the Hessian of mean_j KL(pi_k || pi_theta). Writes num_params doubles. */
-  srl_status (*fisher_vector_product)(void* ctx, const int64_t* indices, int64_t count,
-                                      const double* v, double damping, double* out,
-                                      srl_error* err);
+  srl_status (*fisher_vector_product)(void* ctx, const int64_t* indices, int64_t count, const double* v, double damping,
+                                      double* out, srl_error* err);
   /* One step of the host's Adam on theta with gradient `grad` (of a loss to minimize),
    * at the run's learning rate for this iteration (linear decay to 0). */
   srl_status (*optimizer_step)(void* ctx, const double* grad, srl_error* err);
@@ -77,8 +76,8 @@ typedef struct srl_algo_api {
    * statistics (e.g. {"epochs": 7, "nu": 0.3}) into `stats`. One key is read by the host:
    * an integer "epochs", the passes over the batch the update made, which the critics
    * repeat under the host's critic_schedule "policy_epochs" (omit it for a single step). */
-  srl_status (*update)(srl_algo* algo, const srl_batch* batch, const srl_policy_service* policy,
-                       srl_buffer* stats, srl_error* err);
+  srl_status (*update)(srl_algo* algo, const srl_batch* batch, const srl_policy_service* policy, srl_buffer* stats,
+                       srl_error* err);
   /* Serializes the instance's own state (multipliers, counters) into `out`. */
   srl_status (*save_state)(const srl_algo* algo, srl_buffer* out, srl_error* err);
   /* Restores a state written by save_state. */

@@ -22,14 +22,14 @@ typedef struct srl_env_spec {
   uint32_t struct_size;
   int32_t obs_dim;
   srl_space_kind action_kind;
-  int32_t action_dim;         /* Box: vector length; Discrete: 1 */
-  int32_t num_actions;        /* Discrete: n; Box: 0 */
-  const double* action_low;   /* Box: action_dim values; Discrete: NULL */
-  const double* action_high;  /* Box: action_dim values; Discrete: NULL */
-  int32_t time_limit;         /* steps after which an episode is truncated */
-  double default_cost_limit;  /* the limit this environment is usually run with */
-  double default_cost_gamma;  /* discount of the cost return that limit refers to */
-  int32_t num_metrics;        /* named per-step metrics reported by step() */
+  int32_t action_dim;        /* Box: vector length; Discrete: 1 */
+  int32_t num_actions;       /* Discrete: n; Box: 0 */
+  const double* action_low;  /* Box: action_dim values; Discrete: NULL */
+  const double* action_high; /* Box: action_dim values; Discrete: NULL */
+  int32_t time_limit;        /* steps after which an episode is truncated */
+  double default_cost_limit; /* the limit this environment is usually run with */
+  double default_cost_gamma; /* discount of the cost return that limit refers to */
+  int32_t num_metrics;       /* named per-step metrics reported by step() */
   const char* const* metric_names;
   /* ABI 1.2: what the cost measures, a plain name (e.g. "focops" or "indicator" for the
    * MuJoCo speed tasks' two conventions). Results are grouped by it, since returns under
@@ -62,8 +62,7 @@ typedef struct srl_env_api {
   /* Applies `action` (action_len doubles) and fills `out`. A wrong action length or a
    * non-finite action is an error, not a silent fix; the host refuses a non-finite
    * observation, reward, cost or metric in the result and stops the run. */
-  srl_status (*step)(srl_env* env, const double* action, int32_t action_len, srl_step_result* out,
-                     srl_error* err);
+  srl_status (*step)(srl_env* env, const double* action, int32_t action_len, srl_step_result* out, srl_error* err);
 } srl_env_api;
 
 #ifdef __cplusplus

@@ -28,8 +28,7 @@ class Algorithm {
 // Makes the C function table for algorithms built by `Make(name, config)`.
 template <std::unique_ptr<Algorithm> (*Make)(std::string_view, const nlohmann::json&)>
 struct AlgoAdapter {
-  static srl_status Create(const char* name, const char* config_json, srl_algo** out,
-                           srl_error* err) {
+  static srl_status Create(const char* name, const char* config_json, srl_algo** out, srl_error* err) {
     return Guard(err, [&] {
       *out = nullptr;
       auto algo = Make(name, nlohmann::json::parse(config_json));
@@ -37,18 +36,16 @@ struct AlgoAdapter {
     });
   }
   static void Destroy(srl_algo* algo) { delete reinterpret_cast<Algorithm*>(algo); }
-  static srl_status Update(srl_algo* algo, const srl_batch* batch, const srl_policy_service* policy,
-                           srl_buffer* stats, srl_error* err) {
+  static srl_status Update(srl_algo* algo, const srl_batch* batch, const srl_policy_service* policy, srl_buffer* stats,
+                           srl_error* err) {
     return Guard(err, [&] {
-      const nlohmann::json result =
-          reinterpret_cast<Algorithm*>(algo)->Update(*batch, PolicyService(*policy));
+      const nlohmann::json result = reinterpret_cast<Algorithm*>(algo)->Update(*batch, PolicyService(*policy));
       return WriteBuffer(stats, result.dump(), err);
     });
   }
   static srl_status SaveState(const srl_algo* algo, srl_buffer* out, srl_error* err) {
-    return Guard(err, [&] {
-      return WriteBuffer(out, reinterpret_cast<const Algorithm*>(algo)->SaveState().dump(), err);
-    });
+    return Guard(err,
+                 [&] { return WriteBuffer(out, reinterpret_cast<const Algorithm*>(algo)->SaveState().dump(), err); });
   }
   static srl_status LoadState(srl_algo* algo, const char* data, size_t size, srl_error* err) {
     return Guard(err, [&] {
@@ -56,8 +53,7 @@ struct AlgoAdapter {
     });
   }
 
-  static constexpr srl_algo_api kApi = {sizeof(srl_algo_api), &Create, &Destroy, &Update, &SaveState,
-                                        &LoadState};
+  static constexpr srl_algo_api kApi = {sizeof(srl_algo_api), &Create, &Destroy, &Update, &SaveState, &LoadState};
 };
 
 // The `Make` of a library with one algorithm: builds an `A` from its resolved
@@ -78,12 +74,11 @@ inline const char* SchemaText(const char* schema) { return schema; }
 //                        kSchema)
 // `Class` derives from sdk::Algorithm and is constructed from the resolved configuration;
 // the component has the library's name; `schema` is a std::string or a C string.
-#define SRL_ALGORITHM_PLUGIN(Class, name, version, description, component_description, schema)            \
-  namespace srl_algorithm_plugin {                                                                        \
-  const srl_component kComponents[] = {{name, component_description, ::srl::sdk::SchemaText(schema)}};                \
-  }                                                                                                       \
-  SRL_PLUGIN(SRL_KIND_ALGORITHM, name, version, description, srl_algorithm_plugin::kComponents,           \
+#define SRL_ALGORITHM_PLUGIN(Class, name, version, description, component_description, schema)         \
+  namespace srl_algorithm_plugin {                                                                     \
+  const srl_component kComponents[] = {{name, component_description, ::srl::sdk::SchemaText(schema)}}; \
+  }                                                                                                    \
+  SRL_PLUGIN(SRL_KIND_ALGORITHM, name, version, description, srl_algorithm_plugin::kComponents,        \
              &::srl::sdk::AlgoAdapter<&::srl::sdk::MakeFromConfig<Class>>::kApi)
-
 
 #endif  // SRL_SDK_ALGORITHM_H_

@@ -50,8 +50,7 @@ class Environment {
   // Starts an episode whose randomness comes from `seed`; writes obs_dim values.
   virtual void Reset(uint64_t seed, std::span<double> obs) = 0;
   // Advances one step with a validated action; writes obs and metrics.
-  virtual Transition Step(std::span<const double> action, std::span<double> obs,
-                          std::span<double> metrics) = 0;
+  virtual Transition Step(std::span<const double> action, std::span<double> obs, std::span<double> metrics) = 0;
 
   // C view of the spec, valid while this object lives.
   srl_env_spec CSpec() const {
@@ -84,8 +83,7 @@ class Environment {
 // Makes the C function table for environments built by `Make(name, config)`.
 template <std::unique_ptr<Environment> (*Make)(std::string_view, const nlohmann::json&)>
 struct EnvAdapter {
-  static srl_status Create(const char* name, const char* config_json, srl_env** out,
-                           srl_error* err) {
+  static srl_status Create(const char* name, const char* config_json, srl_env** out, srl_error* err) {
     return Guard(err, [&] {
       *out = nullptr;
       auto env = Make(name, nlohmann::json::parse(config_json));
@@ -104,8 +102,8 @@ struct EnvAdapter {
       env->set_episode_steps(0);
     });
   }
-  static srl_status Step(srl_env* handle, const double* action, int32_t action_len,
-                         srl_step_result* out, srl_error* err) {
+  static srl_status Step(srl_env* handle, const double* action, int32_t action_len, srl_step_result* out,
+                         srl_error* err) {
     return Guard(err, [&] {
       auto* env = reinterpret_cast<Environment*>(handle);
       const EnvSpec& spec = env->spec();
@@ -135,9 +133,8 @@ struct EnvAdapter {
   static void CheckAction(const EnvSpec& spec, const double* action, int32_t len) {
     const int expected = spec.action_kind == SRL_SPACE_BOX ? spec.action_dim : 1;
     if (len != expected) {
-      throw Error(SRL_ERR_INVALID_ARGUMENT, "action has " + std::to_string(len) +
-                                                " values; this environment takes " +
-                                                std::to_string(expected));
+      throw Error(SRL_ERR_INVALID_ARGUMENT,
+                  "action has " + std::to_string(len) + " values; this environment takes " + std::to_string(expected));
     }
     for (int i = 0; i < len; ++i) {
       if (!std::isfinite(action[i])) {
@@ -147,8 +144,7 @@ struct EnvAdapter {
     if (spec.action_kind == SRL_SPACE_DISCRETE) {
       const double a = action[0];
       if (a != std::floor(a) || a < 0 || a >= spec.num_actions) {
-        throw Error(SRL_ERR_INVALID_ARGUMENT, "discrete action " + std::to_string(a) +
-                                                  " is not an integer in [0, " +
+        throw Error(SRL_ERR_INVALID_ARGUMENT, "discrete action " + std::to_string(a) + " is not an integer in [0, " +
                                                   std::to_string(spec.num_actions) + ")");
       }
     }

@@ -29,22 +29,21 @@ inline constexpr const char* kTargetKlSchema = R"json({
 struct EpochSettings {
   int epochs = 10;
   int64_t minibatch_size = 64;
-  double target_kl = 0.02;     // stop after the epoch whose batch-mean KL exceeds this
+  double target_kl = 0.02;      // stop after the epoch whose batch-mean KL exceeds this
   double max_grad_norm = 40.0;  // 0: no clipping
 };
 
 struct EpochResult {
   int epochs_run = 0;
-  double mean_kl = 0.0;    // batch-mean KL to pi_k after the last epoch
-  double mean_loss = 0.0;  // mean over all minibatch steps of the loss they reported
+  double mean_kl = 0.0;         // batch-mean KL to pi_k after the last epoch
+  double mean_loss = 0.0;       // mean over all minibatch steps of the loss they reported
   double mean_grad_norm = 0.0;  // before clipping
 };
 
 // Coefficients of one minibatch's loss: fills dlogp[j] and dkl[j] (dL/dlogp_j, dL/dkl_j)
 // for the samples `indices` given their current logp and kl, and returns the loss.
 using MinibatchLoss = std::function<double(std::span<const int64_t> indices, std::span<const double> logp,
-                                           std::span<const double> kl, std::span<double> dlogp,
-                                           std::span<double> dkl)>;
+                                           std::span<const double> kl, std::span<double> dlogp, std::span<double> dkl)>;
 
 // Runs the epochs over a batch of `num_samples` samples.
 inline EpochResult RunMinibatchEpochs(const PolicyService& policy, int64_t num_samples, const EpochSettings& s,

@@ -43,8 +43,7 @@ class PolicyService {
     std::vector<double> grad(num_params());
     Check([&](srl_error* e) {
       return s_.backward(s_.ctx, indices.data(), static_cast<int64_t>(indices.size()),
-                         dlogp.empty() ? nullptr : dlogp.data(), dkl.empty() ? nullptr : dkl.data(),
-                         grad.data(), e);
+                         dlogp.empty() ? nullptr : dlogp.data(), dkl.empty() ? nullptr : dkl.data(), grad.data(), e);
     });
     return grad;
   }
@@ -54,8 +53,8 @@ class PolicyService {
                                           double damping) const {
     std::vector<double> out(num_params());
     Check([&](srl_error* e) {
-      return s_.fisher_vector_product(s_.ctx, indices.data(), static_cast<int64_t>(indices.size()),
-                                      v.data(), damping, out.data(), e);
+      return s_.fisher_vector_product(s_.ctx, indices.data(), static_cast<int64_t>(indices.size()), v.data(), damping,
+                                      out.data(), e);
     });
     return out;
   }

@@ -52,8 +52,8 @@ struct CostConstraint {
 
 inline CostConstraint LinearizedCostConstraint(const srl_batch& batch, bool per_step) {
   const int64_t n = batch.num_samples;
-  CostConstraint k{batch.cost_return - batch.cost_limit, std::vector<double>(batch.raw_cost_advantages,
-                                                                           batch.raw_cost_advantages + n)};
+  CostConstraint k{batch.cost_return - batch.cost_limit,
+                   std::vector<double>(batch.raw_cost_advantages, batch.raw_cost_advantages + n)};
   double mean = 0.0;
   for (double a : k.cost_advantages) mean += a / static_cast<double>(n);
   for (double& a : k.cost_advantages) a -= mean;
@@ -118,15 +118,14 @@ inline FisherSolve SolveFisher(const LinearOperator& fisher, std::span<const dou
 
 // The batch's surrogates at the current theta.
 struct Surrogates {
-  double mean_kl;    // mean_i KL(pi_theta || pi_k)
-  double loss;       // -mean_i r_i A_i  (the reward surrogate, to minimize)
-  double cost;       // mean_i r_i Ac_i  (the cost surrogate)
+  double mean_kl;  // mean_i KL(pi_theta || pi_k)
+  double loss;     // -mean_i r_i A_i  (the reward surrogate, to minimize)
+  double cost;     // mean_i r_i Ac_i  (the cost surrogate)
 };
 
 // Evaluates the surrogates of the two advantage arrays (indexed by sample) on `all`.
-inline Surrogates EvaluateSurrogates(const PolicyService& policy, const srl_batch& batch,
-                                     std::span<const int64_t> all, std::span<const double> advantages,
-                                     std::span<const double> cost_advantages) {
+inline Surrogates EvaluateSurrogates(const PolicyService& policy, const srl_batch& batch, std::span<const int64_t> all,
+                                     std::span<const double> advantages, std::span<const double> cost_advantages) {
   std::vector<double> logp(all.size()), kl(all.size());
   policy.Evaluate(all, logp, kl, {});
   Surrogates s{0.0, 0.0, 0.0};
