@@ -1,5 +1,5 @@
 // Tests of the GridNav environment (envs/classic/gridnav.*) against the specification
-// in reference/environments.md, directly and through the C adapter srl::sdk::EnvAdapter.
+// in docs/environments.md, directly and through the C adapter srl::sdk::EnvAdapter.
 #include <gtest/gtest.h>
 
 #include <algorithm>
