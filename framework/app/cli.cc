@@ -109,15 +109,6 @@ json UserConfig(const TrainArgs& a) {
   return user;
 }
 
-// A resumed run must load the same plugin versions it was started with.
-void CheckSameVersion(const host::ComponentRef& ref, const json& recorded, const char* what) {
-  const std::string version = recorded.at("plugin_version").get<std::string>();
-  if (version != ref.plugin->info->version) {
-    throw Error(std::string(what) + " '" + ref.component->name + "' is version " + ref.plugin->info->version +
-                " but the run was started with " + version + "; an exact resume needs the same plugin");
-  }
-}
-
 int Train(const TrainArgs& a, const std::vector<std::string>& plugin_dirs, const host::PluginRegistry& registry) {
   const int64_t stop_after = StopAfter(a.stop_after);  // refused before anything is written
   std::unique_ptr<host::Trainer> trainer;
@@ -136,20 +127,7 @@ int Train(const TrainArgs& a, const std::vector<std::string>& plugin_dirs, const
       return 0;
     }
     const json doc = host::ReadJsonFileStrictly(paths.config(), "the run's config.json");
-    try {
-      json user = doc.at("host");
-      // runs started before critic_schedule existed fitted their critics on a fixed schedule
-      if (!user.contains("critic_schedule")) user["critic_schedule"] = "fixed";
-      user["algo"] = doc.at("algo").at("config");
-      user["env"] = doc.at("env").at("config");
-      host::RunSetup setup = host::ResolveRunSetup(registry, doc.at("algo").at("name"), doc.at("env").at("name"), user);
-      CheckSameVersion(setup.algo, doc["algo"], "algorithm");
-      CheckSameVersion(setup.env, doc["env"], "environment");
-      trainer = std::make_unique<host::Trainer>(setup, paths);
-    } catch (const json::exception& e) {
-      throw Error("cannot resume '" + a.resume + "': its config.json lacks a field or has one of the wrong type (" +
-                  host::JsonErrorText(e) + ")");
-    }
+    trainer = std::make_unique<host::Trainer>(host::ResolveRecordedRunSetup(registry, doc, a.resume), paths);
     trainer->Resume();
   } else {
     if (a.algo.empty() || a.env.empty()) throw Error("train needs --algo and --env (or --resume DIR)");

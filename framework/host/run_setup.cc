@@ -1,8 +1,10 @@
 #include "run_setup.h"
 
 #include "config_schema.h"
+#include "env_instance.h"
 #include "error.h"
-#include "host_config.h"
+#include "json_file.h"
+#include "memory_estimate.h"
 
 namespace srl::host {
 namespace {
@@ -31,6 +33,34 @@ RunSetup ResolveRunSetup(const PluginRegistry& registry, const std::string& algo
   setup.host = ResolveConfig(HostSchema(), user, "host");
   setup.algo_config = ResolveComponent(setup.algo, algo_user, "algorithm '" + algo + "'");
   setup.env_config = ResolveComponent(setup.env, env_user, "environment '" + env + "'");
+  const EnvInstance probe(setup.env, setup.env_config);  // checks its configuration and spec
+  setup.config = HostConfig::FromJson(setup.host, probe.spec().default_cost_limit, probe.spec().default_cost_gamma);
+  CheckMemoryNeeds(setup.config, probe.spec());
+  return setup;
+}
+
+RunSetup ResolveRecordedRunSetup(const PluginRegistry& registry, const nlohmann::json& doc, const std::string& run) {
+  RunSetup setup;
+  try {
+    nlohmann::json user = doc.at("host");
+    // runs started before critic_schedule existed fitted their critics on a fixed schedule
+    if (!user.contains("critic_schedule")) user["critic_schedule"] = "fixed";
+    user["algo"] = doc.at("algo").at("config");
+    user["env"] = doc.at("env").at("config");
+    setup = ResolveRunSetup(registry, doc.at("algo").at("name"), doc.at("env").at("name"), user);
+    const auto check_version = [&](const ComponentRef& ref, const char* section, const char* what) {
+      const std::string recorded = doc.at(section).at("plugin_version").get<std::string>();
+      if (recorded != ref.plugin->info->version) {
+        throw Error(std::string(what) + " '" + ref.component->name + "' is version " + ref.plugin->info->version +
+                    " but the run was started with " + recorded + "; an exact resume needs the same plugin");
+      }
+    };
+    check_version(setup.algo, "algo", "algorithm");
+    check_version(setup.env, "env", "environment");
+  } catch (const nlohmann::json::exception& e) {
+    throw Error("cannot resume '" + run + "': its config.json lacks a field or has one of the wrong type (" +
+                JsonErrorText(e) + ")");
+  }
   return setup;
 }
 

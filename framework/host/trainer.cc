@@ -11,7 +11,6 @@
 #include "error.h"
 #include "framework/core/statistics.h"
 #include "machine.h"
-#include "memory_estimate.h"
 #include "trace.h"
 
 #include "srl_commit.h"
@@ -20,15 +19,6 @@ namespace srl::host {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-HostConfig ResolveHostConfig(const RunSetup& setup) {
-  // the environment supplies the default cost limit and discount
-  const EnvInstance probe(setup.env, setup.env_config);
-  HostConfig config =
-      HostConfig::FromJson(setup.host, probe.spec().default_cost_limit, probe.spec().default_cost_gamma);
-  CheckMemoryNeeds(config, probe.spec());
-  return config;
-}
 
 ActionKind KindOf(const srl_env_spec& spec) {
   return spec.action_kind == SRL_SPACE_BOX ? ActionKind::kGaussian : ActionKind::kCategorical;
@@ -59,7 +49,7 @@ double Seconds(std::chrono::steady_clock::duration d) { return std::chrono::dura
 Trainer::Trainer(const RunSetup& setup, RunPaths paths)
     : setup_(setup),
       paths_(std::move(paths)),
-      config_(ResolveHostConfig(setup)),
+      config_(setup.config),
       sampler_(setup.env, setup.env_config, config_),
       algo_(setup.algo, setup.algo_config),
       policy_(

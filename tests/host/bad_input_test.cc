@@ -98,6 +98,8 @@ void MakeFixtures(const fs::path& tmp) {
        R"({"format": "safe-rl-bench grid 1", "envs": ["cartsafe"], "algos": ["ppo"], "seeds": [-1], "out": "g"})"},
       {"g_dupaxis.json",
        R"({"format": "safe-rl-bench grid 1", "envs": ["cartsafe", "cartsafe"], "algos": ["ppo"], "seeds": [0], "out": "g"})"},
+      {"g_badenv.json", R"({"format": "safe-rl-bench grid 1", "envs": ["hopper_speed"], "algos": ["ppo"], "seeds": [0],
+                            "out": "g-badenv", "set": {"env.model_file": "/nonexistent.xml"}})"},
       {"g_badout.json",
        R"({"format": "safe-rl-bench grid 1", "envs": ["cartsafe"], "algos": ["ppo"], "seeds": [0], "set": {"iterations": 1},
                             "out": "/proc/srl-grid"})"},
