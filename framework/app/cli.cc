@@ -274,6 +274,12 @@ std::string FirstWord(const std::vector<std::string>& args) {
 const CLI::Validator kNonEmpty([](const std::string& value) { return value.empty() ? "the value is empty" : ""; }, "",
                                "non-empty");
 
+void RefuseEmptyValues(CLI::App& command) {
+  for (CLI::Option* option : command.get_options()) {
+    if (option->get_type_size() != 0) option->check(kNonEmpty);
+  }
+}
+
 // `safe-rl-bench --algo A --env E ...` is short for `safe-rl-bench train ...`.
 std::vector<std::string> WithImplicitTrain(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
@@ -289,16 +295,39 @@ std::vector<std::string> WithImplicitTrain(int argc, char** argv) {
   return args;
 }
 
-}  // namespace
+struct DescribeArgs {
+  std::string name;
+  bool json = false;
+};
 
-int RunCli(int argc, char** argv) {
-  CLI::App app{"safe-rl-bench: safe reinforcement learning algorithms compared under one pipeline"};
-  app.require_subcommand(1);
-  app.fallthrough();
+struct GridArgs {
+  std::string spec;
+  int jobs = 1;
+  bool dry_run = false;
+};
+
+struct LeaderboardArgs {
+  std::vector<std::string> roots;
+  std::string out, format = "json";
+  experiment::LeaderboardOptions options;
+};
+
+struct TuneArgs {
+  std::string spec;
+  int jobs = 1;
+};
+
+// Every command's arguments, as the parser fills them.
+struct Arguments {
   std::vector<std::string> plugin_dirs;
-  app.add_option("--plugin-dir", plugin_dirs, "extra folder to search for plugins (repeatable)");
+  TrainArgs train;
+  DescribeArgs describe;
+  GridArgs grid;
+  LeaderboardArgs leaderboard;
+  TuneArgs tune;
+};
 
-  TrainArgs t;
+void AddTrainCommand(CLI::App& app, TrainArgs& t) {
   CLI::App* train = app.add_subcommand("train", "train an algorithm on an environment and write a run directory");
   train->add_option("--algo", t.algo, "algorithm name (see `list`)");
   train->add_option("--env", t.env, "environment name (see `list`)");
@@ -311,55 +340,72 @@ int RunCli(int argc, char** argv) {
   train->add_option("--out", t.out, "run directory (default runs/<env>/<algo>/seed-<seed>)");
   train->add_option("--resume", t.resume, "continue the run in this directory from its last checkpoint");
   train->add_option("--stop-after", t.stop_after, "stop (resumably) after this many iterations of this call");
+  RefuseEmptyValues(*train);
+}
 
-  CLI::App* list = app.add_subcommand("list", "list the plugins found, their versions and files");
-  std::string describe_name;
-  bool describe_json = false;
+void AddPluginCommands(CLI::App& app, DescribeArgs& d) {
+  app.add_subcommand("list", "list the plugins found, their versions and files");
   CLI::App* describe = app.add_subcommand("describe", "show the configuration schema of a plugin or of the host");
-  describe->add_option("name", describe_name, "algorithm, environment, or 'host'")->required();
-  describe->add_flag("--json", describe_json, "print the schema as JSON");
+  describe->add_option("name", d.name, "algorithm, environment, or 'host'")->required();
+  describe->add_flag("--json", d.json, "print the schema as JSON");
+}
 
-  std::string grid_spec;
-  int grid_jobs = 1;
-  bool grid_dry_run = false;
+void AddExperimentCommands(CLI::App& app, GridArgs& g, LeaderboardArgs& l, TuneArgs& t) {
   CLI::App* grid = app.add_subcommand("grid", "run an experiment grid (JSON spec) as separate training processes");
-  grid->add_option("spec", grid_spec, "grid spec file (format \"safe-rl-bench grid 1\")")->required();
-  grid->add_option("--jobs", grid_jobs, "training processes at a time")->check(CLI::Range(1, 256));
-  grid->add_flag("--dry-run", grid_dry_run, "list the runs and what would happen to each, start nothing");
+  grid->add_option("spec", g.spec, "grid spec file (format \"safe-rl-bench grid 1\")")->required();
+  grid->add_option("--jobs", g.jobs, "training processes at a time")->check(CLI::Range(1, 256));
+  grid->add_flag("--dry-run", g.dry_run, "list the runs and what would happen to each, start nothing");
 
-  std::vector<std::string> board_roots;
-  std::string board_out, board_format = "json";
-  experiment::LeaderboardOptions board_options;
   CLI::App* leaderboard =
       app.add_subcommand("leaderboard", "aggregate finished runs into leaderboard JSON or a markdown table");
-  leaderboard->add_option("runs", board_roots, "run directories, or folders searched for them")->required();
-  leaderboard->add_option("-o,--output", board_out, "write here (atomically) instead of standard output");
-  leaderboard->add_option("--format", board_format, "json or md")->check(CLI::IsMember({"json", "md"}));
-  leaderboard->add_option("--reference", board_options.reference,
+  leaderboard->add_option("runs", l.roots, "run directories, or folders searched for them")->required();
+  leaderboard->add_option("-o,--output", l.out, "write here (atomically) instead of standard output");
+  leaderboard->add_option("--format", l.format, "json or md")->check(CLI::IsMember({"json", "md"}));
+  leaderboard->add_option("--reference", l.options.reference,
                           "compare this algorithm with every other one on the same task (gain, P(improvement))");
-  leaderboard->add_option("--window", board_options.window, "final figures: mean over each seed's last W iterations")
+  leaderboard->add_option("--window", l.options.window, "final figures: mean over each seed's last W iterations")
       ->check(CLI::Range(1, 1000000));
+  RefuseEmptyValues(*leaderboard);
 
-  std::string tune_spec;
-  int tune_jobs = 1;
   CLI::App* tune = app.add_subcommand("tune", "derivative-free hyperparameter search (NLopt) over ordinary runs");
-  tune->add_option("spec", tune_spec, "tune spec file (format \"safe-rl-bench tune 1\")")->required();
-  tune->add_option("--jobs", tune_jobs, "training processes at a time (the seeds of a point)")
-      ->check(CLI::Range(1, 256));
+  tune->add_option("spec", t.spec, "tune spec file (format \"safe-rl-bench tune 1\")")->required();
+  tune->add_option("--jobs", t.jobs, "training processes at a time (the seeds of a point)")->check(CLI::Range(1, 256));
+}
 
-  for (CLI::App* command : {train, leaderboard}) {
-    for (CLI::Option* option : command->get_options()) {
-      if (option->get_type_size() != 0) option->check(kNonEmpty);
-    }
+// Runs the command the parser chose; throws Error for a refused one.
+int RunCommand(const CLI::App& app, const Arguments& a) {
+  // leaderboard reads run files only: it loads no plugin, so no plugin can break it
+  if (app.got_subcommand("leaderboard")) {
+    return Leaderboard(a.leaderboard.roots, a.leaderboard.out, a.leaderboard.format, a.leaderboard.options);
   }
+  host::PluginRegistry registry;
+  registry.LoadDirectories(
+      host::PluginRegistry::SearchPath(std::vector<std::filesystem::path>(a.plugin_dirs.begin(), a.plugin_dirs.end())));
+  if (app.got_subcommand("list")) return List(registry);
+  if (app.got_subcommand("describe")) return Describe(a.describe.name, a.describe.json, registry);
+  if (app.got_subcommand("train")) return Train(a.train, a.plugin_dirs, registry);
+  if (app.got_subcommand("grid")) return RunGrid(a.grid.spec, a.grid.jobs, a.grid.dry_run, a.plugin_dirs, registry);
+  return RunTune(a.tune.spec, a.tune.jobs, a.plugin_dirs, registry);
+}
+
+}  // namespace
+
+int RunCli(int argc, char** argv) {
+  CLI::App app{"safe-rl-bench: safe reinforcement learning algorithms compared under one pipeline"};
+  app.require_subcommand(1);
+  app.fallthrough();
+  Arguments a;
+  app.add_option("--plugin-dir", a.plugin_dirs, "extra folder to search for plugins (repeatable)");
+  AddTrainCommand(app, a.train);
+  AddPluginCommands(app, a.describe);
+  AddExperimentCommands(app, a.grid, a.leaderboard, a.tune);
 
   std::vector<std::string> args = WithImplicitTrain(argc, argv);
   const std::string word = FirstWord(args);
   if (!word.empty() && !IsCommand(word)) {
-    std::fprintf(stderr,
-                 "error: unknown command '%s' (commands: train, list, describe, grid, leaderboard, tune; "
-                 "see --help)\n",
-                 word.c_str());
+    std::string commands;
+    for (const char* c : kCommands) commands += (commands.empty() ? "" : ", ") + std::string(c);
+    std::fprintf(stderr, "error: unknown command '%s' (commands: %s; see --help)\n", word.c_str(), commands.c_str());
     return 2;
   }
   std::reverse(args.begin(), args.end());
@@ -368,23 +414,12 @@ int RunCli(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
-
   try {
-    // leaderboard reads run files only: it loads no plugin, so no plugin can break it
-    if (*leaderboard) return Leaderboard(board_roots, board_out, board_format, board_options);
-    host::PluginRegistry registry;
-    std::vector<std::filesystem::path> dirs(plugin_dirs.begin(), plugin_dirs.end());
-    registry.LoadDirectories(host::PluginRegistry::SearchPath(dirs));
-    if (*list) return List(registry);
-    if (*describe) return Describe(describe_name, describe_json, registry);
-    if (*train) return Train(t, plugin_dirs, registry);
-    if (*grid) return RunGrid(grid_spec, grid_jobs, grid_dry_run, plugin_dirs, registry);
-    if (*tune) return RunTune(tune_spec, tune_jobs, plugin_dirs, registry);
+    return RunCommand(app, a);
   } catch (const std::exception& e) {  // srl::host::Error and any other
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;
   }
-  return 2;
 }
 
 }  // namespace srl::app

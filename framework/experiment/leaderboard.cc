@@ -269,6 +269,107 @@ std::vector<std::filesystem::path> FindRunDirectories(const std::vector<std::fil
   return dirs;
 }
 
+namespace {
+
+// The family of a run: (env, cost convention, algorithm). Its groups are named by the
+// settings that vary inside it.
+std::string Family(const RunRecord& r) { return r.env + "|" + r.convention + "|" + r.algo; }
+
+// Per family, the setting keys whose values differ between its runs (or that some lack).
+std::map<std::string, std::set<std::string>> VaryingSettings(const std::vector<RunRecord>& runs) {
+  std::map<std::string, std::set<std::string>> varying;
+  std::map<std::string, std::map<std::string, std::set<std::string>>> values;
+  for (const RunRecord& r : runs) {
+    for (const auto& [k, v] : r.settings) values[Family(r)][k].insert(v.dump());
+  }
+  for (const RunRecord& r : runs) {
+    for (const auto& [key, vs] : values[Family(r)]) {
+      const std::string& k = key;  // a lambda may not capture a structured binding before C++20's clang 16
+      const bool everywhere = std::all_of(
+          runs.begin(), runs.end(), [&](const RunRecord& o) { return Family(o) != Family(r) || o.settings.count(k); });
+      if (vs.size() > 1 || !everywhere) varying[Family(r)].insert(k);
+    }
+  }
+  return varying;
+}
+
+// Runs of one family and configuration hash, one per seed; a second run of the same
+// seed goes to `excluded`.
+std::map<std::string, std::vector<const RunRecord*>> GroupRuns(const std::vector<RunRecord>& runs,
+                                                               ordered_json& excluded) {
+  std::map<std::string, std::vector<const RunRecord*>> groups;
+  for (const RunRecord& r : runs) {
+    auto& members = groups[Family(r) + "|" + r.config_hash];
+    const auto same_seed =
+        std::find_if(members.begin(), members.end(), [&](const RunRecord* o) { return o->seed == r.seed; });
+    if (same_seed != members.end()) {
+      excluded.push_back(
+          {{"dir", r.dir.string()}, {"reason", "same settings and seed as " + (*same_seed)->dir.string()}});
+      continue;
+    }
+    members.push_back(&r);
+  }
+  return groups;
+}
+
+// The group document of `members` (leaderboard.md, "group").
+ordered_json GroupDocument(const std::vector<const RunRecord*>& members, const std::set<std::string>& varying,
+                           const LeaderboardOptions& options) {
+  const RunRecord& first = *members.front();
+  std::vector<double> ret, cost, violation, rate, cost_rate, wall, fps, samples;
+  std::set<std::string> commits, algo_versions, env_versions;
+  ordered_json machines = json::array(), seeds = json::array(), run_dirs = json::array();
+  int within = 0;
+  for (const RunRecord* r : members) {
+    ret.push_back(r->final_return);
+    cost.push_back(r->final_cost);
+    within += r->final_cost <= r->cost_limit;
+    violation.push_back(r->summary["cumulative_violation"].get<double>());
+    rate.push_back(r->summary["violation_rate"].get<double>());
+    cost_rate.push_back(r->summary["cost_rate"].get<double>());
+    wall.push_back(r->summary["wall_time_s"].get<double>());
+    fps.push_back(r->summary["env_steps_per_s"].get<double>());
+    samples.push_back(r->summary["total_env_steps"].get<double>());
+    commits.insert(r->config.value("host_commit", "unknown"));
+    algo_versions.insert(r->config["algo"].value("plugin_version", "unknown"));
+    env_versions.insert(r->config["env"].value("plugin_version", "unknown"));
+    const ordered_json machine =
+        r->config.contains("machine") ? ordered_json(r->config["machine"]) : ordered_json(nullptr);
+    if (std::find(machines.begin(), machines.end(), machine) == machines.end()) machines.push_back(machine);
+    seeds.push_back(r->seed);
+    run_dirs.push_back(r->dir.string());
+  }
+  const auto n = static_cast<double>(members.size());
+  return {
+      {"env", first.env},
+      {"cost_convention", first.convention},
+      {"algo", first.algo},
+      {"setting", Label(first, varying)},
+      {"config_hash", first.config_hash},
+      {"cost_limit", first.cost_limit},
+      {"cost_gamma", first.cost_gamma},
+      {"seeds", members.size()},
+      {"seed_list", seeds},
+      {"final_return", Spread(ret, options, true)},
+      {"final_cost", Spread(cost, options, true)},
+      {"within_limit_share", within / n},
+      {"cumulative_violation", Spread(violation, options, false)},
+      {"violation_rate", Spread(rate, options, false)},
+      {"cost_rate", Spread(cost_rate, options, false)},
+      {"samples_per_seed", Mean(samples)},
+      {"wall_time_s", Spread(wall, options, false)},
+      {"env_steps_per_s", Spread(fps, options, false)},
+      {"provenance",
+       {{"host_commits", commits},
+        {"algo_plugin_versions", algo_versions},
+        {"env_plugin_versions", env_versions},
+        {"machines", machines}}},
+      {"runs", run_dirs},
+  };
+}
+
+}  // namespace
+
 ordered_json BuildLeaderboard(const std::vector<std::filesystem::path>& dirs, const LeaderboardOptions& options) {
   std::vector<RunRecord> runs;
   ordered_json excluded = json::array();
@@ -279,87 +380,10 @@ ordered_json BuildLeaderboard(const std::vector<std::filesystem::path>& dirs, co
       excluded.push_back({{"dir", dir.string()}, {"reason", e.what()}});
     }
   }
-  // settings that vary inside an (env, convention, algo) family name its groups
-  std::map<std::string, std::set<std::string>> varying;
-  std::map<std::string, std::map<std::string, std::set<std::string>>> values;
-  const auto family = [](const RunRecord& r) { return r.env + "|" + r.convention + "|" + r.algo; };
-  for (const RunRecord& r : runs) {
-    for (const auto& [k, v] : r.settings) values[family(r)][k].insert(v.dump());
-  }
-  for (const RunRecord& r : runs) {
-    for (const auto& [key, vs] : values[family(r)]) {
-      const std::string& k = key;  // a lambda may not capture a structured binding before C++20's clang 16
-      const bool everywhere = std::all_of(
-          runs.begin(), runs.end(), [&](const RunRecord& o) { return family(o) != family(r) || o.settings.count(k); });
-      if (vs.size() > 1 || !everywhere) varying[family(r)].insert(k);
-    }
-  }
-  std::map<std::string, std::vector<const RunRecord*>> groups;
-  for (const RunRecord& r : runs) {
-    auto& members = groups[family(r) + "|" + r.config_hash];
-    const auto same_seed =
-        std::find_if(members.begin(), members.end(), [&](const RunRecord* o) { return o->seed == r.seed; });
-    if (same_seed != members.end()) {
-      excluded.push_back(
-          {{"dir", r.dir.string()}, {"reason", "same settings and seed as " + (*same_seed)->dir.string()}});
-      continue;
-    }
-    members.push_back(&r);
-  }
-
+  std::map<std::string, std::set<std::string>> varying = VaryingSettings(runs);
   ordered_json out_groups = json::array();
-  for (const auto& [key, members] : groups) {
-    const RunRecord& first = *members.front();
-    std::vector<double> ret, cost, violation, rate, cost_rate, wall, fps, samples;
-    std::set<std::string> commits, algo_versions, env_versions;
-    ordered_json machines = json::array(), seeds = json::array(), run_dirs = json::array();
-    int within = 0;
-    for (const RunRecord* r : members) {
-      ret.push_back(r->final_return);
-      cost.push_back(r->final_cost);
-      within += r->final_cost <= r->cost_limit;
-      violation.push_back(r->summary["cumulative_violation"].get<double>());
-      rate.push_back(r->summary["violation_rate"].get<double>());
-      cost_rate.push_back(r->summary["cost_rate"].get<double>());
-      wall.push_back(r->summary["wall_time_s"].get<double>());
-      fps.push_back(r->summary["env_steps_per_s"].get<double>());
-      samples.push_back(r->summary["total_env_steps"].get<double>());
-      commits.insert(r->config.value("host_commit", "unknown"));
-      algo_versions.insert(r->config["algo"].value("plugin_version", "unknown"));
-      env_versions.insert(r->config["env"].value("plugin_version", "unknown"));
-      const ordered_json machine =
-          r->config.contains("machine") ? ordered_json(r->config["machine"]) : ordered_json(nullptr);
-      if (std::find(machines.begin(), machines.end(), machine) == machines.end()) machines.push_back(machine);
-      seeds.push_back(r->seed);
-      run_dirs.push_back(r->dir.string());
-    }
-    const auto n = static_cast<double>(members.size());
-    out_groups.push_back({
-        {"env", first.env},
-        {"cost_convention", first.convention},
-        {"algo", first.algo},
-        {"setting", Label(first, varying[family(first)])},
-        {"config_hash", first.config_hash},
-        {"cost_limit", first.cost_limit},
-        {"cost_gamma", first.cost_gamma},
-        {"seeds", members.size()},
-        {"seed_list", seeds},
-        {"final_return", Spread(ret, options, true)},
-        {"final_cost", Spread(cost, options, true)},
-        {"within_limit_share", within / n},
-        {"cumulative_violation", Spread(violation, options, false)},
-        {"violation_rate", Spread(rate, options, false)},
-        {"cost_rate", Spread(cost_rate, options, false)},
-        {"samples_per_seed", Mean(samples)},
-        {"wall_time_s", Spread(wall, options, false)},
-        {"env_steps_per_s", Spread(fps, options, false)},
-        {"provenance",
-         {{"host_commits", commits},
-          {"algo_plugin_versions", algo_versions},
-          {"env_plugin_versions", env_versions},
-          {"machines", machines}}},
-        {"runs", run_dirs},
-    });
+  for (const auto& [key, members] : GroupRuns(runs, excluded)) {
+    out_groups.push_back(GroupDocument(members, varying[Family(*members.front())], options));
   }
   // readable order: env, convention, algorithm, then limit and setting
   std::stable_sort(out_groups.begin(), out_groups.end(), [](const ordered_json& a, const ordered_json& b) {
