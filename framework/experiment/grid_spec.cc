@@ -22,21 +22,6 @@ struct AxisEntry {
   std::vector<uint64_t> seeds;  // empty: the spec's
 };
 
-// A non-empty list of distinct non-negative integer seeds; `what` names it in errors.
-std::vector<uint64_t> ReadSeeds(const nlohmann::json& list, const std::string& what) {
-  if (!list.is_array() || list.empty()) throw Error(what + " must be a non-empty array of non-negative integers");
-  std::vector<uint64_t> seeds;
-  std::set<uint64_t> seen;
-  for (const nlohmann::json& s : list) {
-    if (!s.is_number_integer() || (!s.is_number_unsigned() && s.get<int64_t>() < 0)) {
-      throw Error("grid spec: seed " + s.dump() + " is not a non-negative integer");
-    }
-    if (!seen.insert(s.get<uint64_t>()).second) throw Error("grid spec: seed " + s.dump() + " is listed twice");
-    seeds.push_back(s.get<uint64_t>());
-  }
-  return seeds;
-}
-
 bool SafeLabel(const std::string& label) {
   if (label.empty() || label == "." || label == "..") return false;
   for (char c : label) {
@@ -78,7 +63,7 @@ std::vector<AxisEntry> ReadAxis(const nlohmann::json& spec, const char* key, boo
         e.set = item["set"];
         if (e.set.contains("seed")) throw Error(where + ": \"seed\" comes from \"seeds\", not \"set\"");
       }
-      if (item.contains("seeds")) e.seeds = ReadSeeds(item["seeds"], where + ": \"seeds\"");
+      if (item.contains("seeds")) e.seeds = ReadSeeds(item["seeds"], "grid spec", where + ": \"seeds\"");
     } else {
       throw Error(where + (named ? " must be a name or an object" : " must be an object with a label"));
     }
@@ -95,6 +80,20 @@ void Append(std::vector<std::pair<std::string, nlohmann::json>>& sets, const nlo
 }
 
 }  // namespace
+
+std::vector<uint64_t> ReadSeeds(const nlohmann::json& list, const std::string& spec_name, const std::string& what) {
+  if (!list.is_array() || list.empty()) throw Error(what + " must be a non-empty array of non-negative integers");
+  std::vector<uint64_t> seeds;
+  std::set<uint64_t> seen;
+  for (const nlohmann::json& s : list) {
+    if (!s.is_number_integer() || (!s.is_number_unsigned() && s.get<int64_t>() < 0)) {
+      throw Error(spec_name + ": seed " + s.dump() + " is not a non-negative integer");
+    }
+    if (!seen.insert(s.get<uint64_t>()).second) throw Error(spec_name + ": seed " + s.dump() + " is listed twice");
+    seeds.push_back(s.get<uint64_t>());
+  }
+  return seeds;
+}
 
 std::filesystem::path GridOutput(const nlohmann::json& spec, const std::filesystem::path& base) {
   if (!spec.is_object()) throw Error("grid spec must be a JSON object");
@@ -114,7 +113,7 @@ std::vector<GridRun> ExpandGrid(const nlohmann::json& spec, const std::filesyste
     if (!known.count(k)) throw Error("grid spec has unknown key \"" + k + "\"");
   }
   if (!spec.contains("seeds")) throw Error("grid spec: \"seeds\" must be a non-empty array of non-negative integers");
-  const std::vector<uint64_t> seeds = ReadSeeds(spec["seeds"], "grid spec: \"seeds\"");
+  const std::vector<uint64_t> seeds = ReadSeeds(spec["seeds"], "grid spec", "grid spec: \"seeds\"");
   const nlohmann::json common = spec.value("set", nlohmann::json::object());
   if (!common.is_object()) throw Error("grid spec: \"set\" must be an object of --set keys");
   for (const char* reserved : {"seed"}) {

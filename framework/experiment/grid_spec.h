@@ -30,6 +30,10 @@ enum class GridRunState {
   kBlocked,   // the directory exists but holds no run (no config.json): left alone
 };
 
+// A spec's seed list: a non-empty array of distinct non-negative integers. Messages start
+// with `spec_name` (e.g. "tune spec") or `what` (the list, e.g. "grid spec: \"seeds\"").
+std::vector<uint64_t> ReadSeeds(const nlohmann::json& list, const std::string& spec_name, const std::string& what);
+
 // Parses and expands a spec (format "safe-rl-bench grid 1"); throws Error naming the problem.
 // Relative `out` paths are taken relative to `base`.
 std::vector<GridRun> ExpandGrid(const nlohmann::json& spec, const std::filesystem::path& base);

@@ -28,6 +28,17 @@ double Number(const nlohmann::json& object, const char* key, const std::string& 
 
 constexpr double kMaxTuneBound = 1e9;
 
+// The most training points a search may ask for.
+constexpr int64_t kMaxEvaluations = 100000;
+
+// True when `n` is an integer in [lo, hi], compared exactly whatever its JSON integer type.
+bool IntegerIn(const nlohmann::json& n, int64_t lo, int64_t hi) {
+  if (n.is_number_unsigned()) {
+    return n.get<uint64_t>() <= static_cast<uint64_t>(hi) && static_cast<int64_t>(n.get<uint64_t>()) >= lo;
+  }
+  return n.is_number_integer() && n.get<int64_t>() >= lo && n.get<int64_t>() <= hi;
+}
+
 }  // namespace
 
 double RoundForTuning(double x) { return std::stod(ValueText(x)); }
@@ -53,14 +64,7 @@ TuneSpec ParseTuneSpec(const nlohmann::json& spec, const std::filesystem::path& 
   t.out = out.is_absolute() ? out : base / out;
   t.algo = spec["algo"].get<std::string>();
   t.env = spec["env"].get<std::string>();
-  if (!spec.contains("seeds") || !spec["seeds"].is_array() || spec["seeds"].empty()) {
-    throw Error("tune spec: \"seeds\" must be a non-empty array of non-negative integers");
-  }
-  for (const nlohmann::json& s : spec["seeds"]) {
-    if (!s.is_number_integer() || s.get<int64_t>() < 0)
-      throw Error("tune spec: seed " + s.dump() + " is not a non-negative integer");
-    t.seeds.push_back(s.get<uint64_t>());
-  }
+  t.seeds = ReadSeeds(spec.value("seeds", nlohmann::json()), "tune spec", "tune spec: \"seeds\"");
   t.set = spec.value("set", nlohmann::json::object());
   if (!t.set.is_object()) throw Error("tune spec: \"set\" must be an object of --set keys");
   if (t.set.contains("seed")) throw Error("tune spec: \"seed\" comes from \"seeds\", not \"set\"");
@@ -92,8 +96,8 @@ TuneSpec ParseTuneSpec(const nlohmann::json& spec, const std::filesystem::path& 
     throw Error("tune spec: bobyqa needs at least 2 parameters; use cobyla for one");
   }
   if (spec.contains("max_evaluations")) {
-    if (!spec["max_evaluations"].is_number_integer() || spec["max_evaluations"].get<int>() < 1) {
-      throw Error("tune spec: \"max_evaluations\" must be a positive integer");
+    if (!IntegerIn(spec["max_evaluations"], 1, kMaxEvaluations)) {
+      throw Error("tune spec: \"max_evaluations\" must be an integer from 1 to " + std::to_string(kMaxEvaluations));
     }
     t.max_evaluations = spec["max_evaluations"].get<int>();
   }

@@ -72,6 +72,11 @@ TEST(TuneSpec, RefusesBadSpecsNamingTheProblem) {
   EXPECT_NE(RefusalOf({{"method", "bobyqa"}, {"parameters", {{"algo.nu_max", nullptr}}}}).find("at least 2"),
             std::string::npos);
   EXPECT_NE(RefusalOf({{"max_evaluations", 0}}).find("max_evaluations"), std::string::npos);
+  // not narrowed to an int: 2^32 + 1 was read as 1 evaluation
+  EXPECT_NE(RefusalOf({{"max_evaluations", 4294967297ull}}).find("from 1 to 100000"), std::string::npos);
+  EXPECT_NE(RefusalOf({{"seeds", {3, 3}}}).find("seed 3 is listed twice"), std::string::npos);
+  EXPECT_EQ(experiment::ParseTuneSpec(Spec({{"seeds", {18446744073709551615ull}}}), "/base").seeds,
+            (std::vector<uint64_t>{18446744073709551615ull}));
   // a span no 6-digit search can cover (COBYLA spun on [1, 1e200])
   EXPECT_NE(RefusalOf({{"parameters", {{"algo.lambda", {{"min", 1.0}, {"max", 1e200}, {"init", 1.5}}}}}})
                 .find("tune bounds must lie within +-1e9"),
