@@ -39,6 +39,34 @@ bool IntegerIn(const nlohmann::json& n, int64_t lo, int64_t hi) {
   return n.is_number_integer() && n.get<int64_t>() >= lo && n.get<int64_t>() <= hi;
 }
 
+// The "parameters" of a tune spec: --set keys (none also fixed in `set`) with their
+// search bounds and starting point.
+std::vector<TuneParameter> ReadParameters(const nlohmann::json& spec, const nlohmann::json& set) {
+  std::vector<TuneParameter> parameters;
+  if (!spec.contains("parameters") || !spec["parameters"].is_object() || spec["parameters"].empty()) {
+    throw Error("tune spec: \"parameters\" must map --set keys to {\"min\", \"max\", \"init\"}");
+  }
+  for (const auto& [key, bounds] : spec["parameters"].items()) {
+    const std::string where = "tune spec: parameter \"" + key + "\"";
+    if (!bounds.is_object()) throw Error(where + " must be an object {\"min\", \"max\", \"init\"}");
+    if (set.contains(key)) throw Error(where + " is also fixed in \"set\"");
+    TuneParameter p{key, Number(bounds, "min", where), Number(bounds, "max", where), Number(bounds, "init", where)};
+    if (!(p.min < p.max) || p.init < p.min || p.init > p.max) {
+      throw Error(where + " needs min < max and init within [min, max]");
+    }
+    // the search works in [0, 1] per parameter; beyond this, 6-digit points lose the span
+    if (std::abs(p.min) > kMaxTuneBound || std::abs(p.max) > kMaxTuneBound) {
+      throw Error(where + " has bounds [" + ValueText(p.min) + ", " + ValueText(p.max) +
+                  "]; tune bounds must lie within +-1e9 (search a log-scaled key instead)");
+    }
+    if (RoundForTuning(p.min) == RoundForTuning(p.max)) {
+      throw Error(where + " has bounds that are equal at 6 significant digits");
+    }
+    parameters.push_back(p);
+  }
+  return parameters;
+}
+
 }  // namespace
 
 double RoundForTuning(double x) { return std::stod(ValueText(x)); }
@@ -68,27 +96,7 @@ TuneSpec ParseTuneSpec(const nlohmann::json& spec, const std::filesystem::path& 
   t.set = spec.value("set", nlohmann::json::object());
   if (!t.set.is_object()) throw Error("tune spec: \"set\" must be an object of --set keys");
   if (t.set.contains("seed")) throw Error("tune spec: \"seed\" comes from \"seeds\", not \"set\"");
-  if (!spec.contains("parameters") || !spec["parameters"].is_object() || spec["parameters"].empty()) {
-    throw Error("tune spec: \"parameters\" must map --set keys to {\"min\", \"max\", \"init\"}");
-  }
-  for (const auto& [key, bounds] : spec["parameters"].items()) {
-    const std::string where = "tune spec: parameter \"" + key + "\"";
-    if (!bounds.is_object()) throw Error(where + " must be an object {\"min\", \"max\", \"init\"}");
-    if (t.set.contains(key)) throw Error(where + " is also fixed in \"set\"");
-    TuneParameter p{key, Number(bounds, "min", where), Number(bounds, "max", where), Number(bounds, "init", where)};
-    if (!(p.min < p.max) || p.init < p.min || p.init > p.max) {
-      throw Error(where + " needs min < max and init within [min, max]");
-    }
-    // the search works in [0, 1] per parameter; beyond this, 6-digit points lose the span
-    if (std::abs(p.min) > kMaxTuneBound || std::abs(p.max) > kMaxTuneBound) {
-      throw Error(where + " has bounds [" + ValueText(p.min) + ", " + ValueText(p.max) +
-                  "]; tune bounds must lie within +-1e9 (search a log-scaled key instead)");
-    }
-    if (RoundForTuning(p.min) == RoundForTuning(p.max)) {
-      throw Error(where + " has bounds that are equal at 6 significant digits");
-    }
-    t.parameters.push_back(p);
-  }
+  t.parameters = ReadParameters(spec, t.set);
   t.method = spec.value("method", "cobyla");
   if (t.method != "cobyla" && t.method != "bobyqa")
     throw Error("tune spec: \"method\" must be \"cobyla\" or \"bobyqa\"");

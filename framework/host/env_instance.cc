@@ -7,6 +7,7 @@
 
 #include "abi_enum.h"
 #include "error.h"
+#include "framework/core/finite.h"
 #include "plain_name.h"
 
 namespace srl::host {
@@ -85,11 +86,9 @@ void EnvInstance::Fail(const char* call, srl_status status) const {
 }
 
 void EnvInstance::CheckFinite(const char* what, std::span<const double> values) const {
-  for (size_t i = 0; i < values.size(); ++i) {
-    if (!std::isfinite(values[i])) {
-      throw Error("environment '" + name_ + "' returned a non-finite " + what + " (element " + std::to_string(i) +
-                  " is " + std::to_string(values[i]) + ")");
-    }
+  if (const auto i = FirstNonFinite(values)) {
+    throw Error("environment '" + name_ + "' returned a non-finite " + what + " (element " + std::to_string(*i) +
+                " is " + std::to_string(values[*i]) + ")");
   }
 }
 

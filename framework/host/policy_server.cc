@@ -5,6 +5,7 @@
 #include <span>
 #include <string>
 
+#include "framework/core/finite.h"
 #include "framework/core/shuffle.h"
 #include "srl/sdk/status.h"
 
@@ -12,10 +13,8 @@ namespace srl::host {
 namespace {
 
 void CheckFinite(const double* values, int64_t n, const char* what) {
-  for (int64_t i = 0; i < n; ++i) {
-    if (!std::isfinite(values[i])) {
-      throw sdk::Error(SRL_ERR_NUMERIC, std::string(what) + "[" + std::to_string(i) + "] is not finite");
-    }
+  if (const auto i = FirstNonFinite(std::span<const double>(values, static_cast<size_t>(n)))) {
+    throw sdk::Error(SRL_ERR_NUMERIC, std::string(what) + "[" + std::to_string(*i) + "] is not finite");
   }
 }
 
