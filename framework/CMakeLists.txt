@@ -26,7 +26,7 @@ add_custom_target(srl_commit_header
 add_library(srl_host STATIC
   host/checkpoint.cc host/config_schema.cc host/env_instance.cc host/algo_instance.cc host/json_file.cc host/machine.cc
   host/host_config.cc host/plugin_registry.cc host/policy_server.cc host/progress_log.cc
-  host/run_directory.cc host/run_setup.cc host/sampler.cc host/suggest.cc host/thread_pool.cc host/trace.cc host/trainer.cc host/critics.cc host/run_counters.cc host/progress_row.cc host/memory_estimate.cc)
+  host/run_directory.cc host/run_files.cc host/run_setup.cc host/sampler.cc host/suggest.cc host/thread_pool.cc host/trace.cc host/trainer.cc host/critics.cc host/run_counters.cc host/progress_row.cc host/memory_estimate.cc)
 target_include_directories(srl_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}
   PRIVATE ${CMAKE_BINARY_DIR}/generated)
 add_dependencies(srl_host srl_commit_header)

@@ -126,8 +126,13 @@ int Train(const TrainArgs& a, const std::vector<std::string>& plugin_dirs, const
       std::fprintf(stderr, "run '%s' is already finished (it has summary.json); nothing to do\n", a.resume.c_str());
       return 0;
     }
-    const json doc = host::ReadJsonFileStrictly(paths.config(), "the run's config.json");
-    trainer = std::make_unique<host::Trainer>(host::ResolveRecordedRunSetup(registry, doc, a.resume), paths);
+    host::RunConfigFile recorded;
+    try {
+      recorded = host::ReadRunConfig(paths.config());
+    } catch (const host::RunFileError& e) {
+      throw Error("cannot resume '" + a.resume + "': " + e.what());
+    }
+    trainer = std::make_unique<host::Trainer>(host::ResolveRecordedRunSetup(registry, recorded), paths);
     trainer->Resume();
   } else {
     if (a.algo.empty() || a.env.empty()) throw Error("train needs --algo and --env (or --resume DIR)");
@@ -150,7 +155,7 @@ int Train(const TrainArgs& a, const std::vector<std::string>& plugin_dirs, const
         stop_after, [&](const host::IterationReport& r) { display.Show(r); }, &g_interrupted);
   } catch (const std::exception& e) {
     // the run stays resumable from its last checkpoint; record why it stopped
-    host::WriteFileAtomically(paths.error(), json{{"error", e.what()}}.dump(2) + "\n");
+    host::WriteRunError(paths.error(), e.what());
     throw;
   }
   if (outcome == host::Trainer::Outcome::kStopped) {

@@ -8,6 +8,7 @@
 #include "framework/host/error.h"
 #include "framework/host/json_file.h"
 #include "framework/host/run_directory.h"
+#include "framework/host/run_files.h"
 #include "training_processes.h"
 
 namespace srl::app {
@@ -47,17 +48,15 @@ int RunGrid(const std::string& spec_path, int jobs, bool dry_run, const std::vec
   const RunStatuses status = RunTrainingProcesses(
       runs, jobs, plugin_dirs, out / "logs",
       [&](const RunStatuses& s) {
-        host::WriteFileAtomically(
-            out / "grid-status.json",
-            json{{"format", "safe-rl-bench grid status 1"}, {"spec", spec_path}, {"runs", s}}.dump(2) + "\n");
+        host::WriteFileAtomically(host::GridStatusPath(out), host::GridStatusDocument(spec_path, s).dump(2) + "\n");
       },
       interrupted);
   if (interrupted) return 130;
   size_t failed = 0;
-  for (const json& s : status) failed += s["state"] != "finished";
+  for (const host::RunStatus& s : status) failed += s.state != host::RunState::kFinished;
   if (failed > 0) {
     std::fprintf(stderr, "error: %zu of %zu runs did not finish; see %s\n", failed, runs.size(),
-                 (out / "grid-status.json").string().c_str());
+                 (host::GridStatusPath(out)).string().c_str());
     return 1;
   }
   std::printf("grid: all %zu runs finished\n", runs.size());

@@ -19,8 +19,8 @@
 
 #include "framework/host/checkpoint.h"
 #include "framework/host/error.h"
-#include "framework/host/json_file.h"
 #include "framework/host/run_directory.h"
+#include "framework/host/run_files.h"
 #include "framework/host/run_setup.h"
 
 extern char** environ;
@@ -59,10 +59,9 @@ void CheckRuns(const std::vector<GridRun>& runs, const host::PluginRegistry& reg
     }
     const GridRunState state = experiment::StateOf(run);
     if (state != GridRunState::kFinished && state != GridRunState::kResume) continue;
-    const std::filesystem::path config = run.dir / "config.json";
     std::string difference;
     try {
-      difference = host::RecordedConfigMismatch(host::ReadJsonFileStrictly(config, "config.json"), setup);
+      difference = host::RecordedConfigMismatch(host::ReadRunConfig(host::RunPaths{run.dir}.config()), setup);
     } catch (const Error& e) {
       difference = e.what();
     }
@@ -93,11 +92,7 @@ void OnGridSignal(int) { g_grid_interrupted = true; }
 
 // Why a run failed: its error.json, else the last "error:" line of its log.
 std::string FailureMessage(const GridRun& run, const std::filesystem::path& log, int code) {
-  try {
-    const json e = json::parse(host::ReadFile(run.dir / "error.json"));
-    return e.at("error").get<std::string>();
-  } catch (const std::exception&) {
-  }
+  if (const auto error = host::ReadRunError(host::RunPaths{run.dir}.error())) return *error;
   std::ifstream in(log);
   std::string line, last;
   while (std::getline(in, line)) {
@@ -169,96 +164,151 @@ void StopWithParentGrid() {
   if (::getppid() != parent) std::raise(SIGTERM);  // the grid died before the request
 }
 
-RunStatuses RunTrainingProcesses(const std::vector<GridRun>& runs, int jobs,
-                                 const std::vector<std::string>& plugin_dirs, const std::filesystem::path& log_dir,
-                                 const std::function<void(const RunStatuses&)>& changed, bool& interrupted) {
-  host::CreateFolder(log_dir, "log folder");
-  g_grid_interrupted = false;
-  RunStatuses status(runs.size());
-  const auto record = [&](size_t i, const char* state, const json& extra) {
-    status[i] = {{"run", runs[i].name}, {"dir", runs[i].dir.string()}, {"state", state}};
-    if (!extra.is_null()) status[i].update(extra);  // `{}` is null, and update() refuses null
-  };
-  const auto write_status = [&] { changed(status); };
-  std::vector<GridRunState> states;
-  for (const GridRun& run : runs) states.push_back(experiment::StateOf(run));
-  std::vector<size_t> queue;
-  for (size_t i = 0; i < runs.size(); ++i) {
-    if (states[i] == GridRunState::kFinished) {
-      record(i, "finished", {});
-    } else if (states[i] == GridRunState::kBlocked) {
-      record(i, "failed", {{"message", "'" + runs[i].dir.string() + "' exists but holds no run (no config.json)"}});
-    } else if (states[i] == GridRunState::kResume && HeldElsewhere(runs[i])) {
-      record(i, "running elsewhere", {{"message", "another safe-rl-bench process holds its lock"}});
-    } else {
-      record(i, "pending", {});
-      queue.push_back(i);
+namespace {
+
+// Blocks SIGINT and SIGTERM's default action for its lifetime: they set g_grid_interrupted,
+// without SA_RESTART (which std::signal sets), so that waitpid returns EINTR and the signal
+// is forwarded at once rather than when some run ends. The caller's (tune's) handlers are
+// back afterwards.
+class GridSignalHandlers {
+ public:
+  GridSignalHandlers() {
+    struct sigaction action = {};
+    action.sa_handler = OnGridSignal;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &old_int_);
+    sigaction(SIGTERM, &action, &old_term_);
+  }
+  ~GridSignalHandlers() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  GridSignalHandlers(const GridSignalHandlers&) = delete;
+  GridSignalHandlers& operator=(const GridSignalHandlers&) = delete;
+
+ private:
+  struct sigaction old_int_ = {}, old_term_ = {};
+};
+
+// One RunTrainingProcesses call: the runs' statuses, the queue of runs to start, and the
+// children running now.
+class TrainingBatch {
+ public:
+  TrainingBatch(const std::vector<GridRun>& runs, int jobs, const std::vector<std::string>& plugin_dirs,
+                std::filesystem::path log_dir, const std::function<void(const RunStatuses&)>& changed)
+      : runs_(runs), jobs_(jobs), plugin_dirs_(plugin_dirs), log_dir_(std::move(log_dir)), changed_(changed) {}
+
+  RunStatuses Run(bool& interrupted) {
+    host::CreateFolder(log_dir_, "log folder");
+    g_grid_interrupted = false;
+    Classify();
+    changed_(status_);
+    std::printf("%zu runs, %zu to run or resume, %zu finished\n", runs_.size(), queue_.size(),
+                static_cast<size_t>(std::count(states_.begin(), states_.end(), GridRunState::kFinished)));
+    std::fflush(stdout);
+    const GridSignalHandlers handlers;
+    bool forwarded = false;
+    while (next_ < queue_.size() || !running_.empty()) {
+      LaunchWhileRoom();
+      changed_(status_);
+      if (g_grid_interrupted && !forwarded) {
+        for (const auto& [pid, child] : running_) ::kill(pid, SIGINT);  // each stops resumably
+        forwarded = true;
+      }
+      if (running_.empty()) break;
+      int wstatus = 0;
+      const pid_t pid = ::waitpid(-1, &wstatus, 0);
+      if (pid < 0) {
+        if (errno == EINTR) continue;
+        throw Error(std::string("waiting for training processes failed: ") + std::strerror(errno));
+      }
+      Reap(pid, wstatus);
+    }
+    changed_(status_);
+    interrupted = g_grid_interrupted;
+    return status_;
+  }
+
+ private:
+  void Record(size_t i, host::RunState state) {
+    status_[i] = host::RunStatus{runs_[i].name, runs_[i].dir, state, {}, {}, {}, {}};
+  }
+
+  // Each run's first status; the runs to start or resume join the queue.
+  void Classify() {
+    status_.resize(runs_.size());
+    for (const GridRun& run : runs_) states_.push_back(experiment::StateOf(run));
+    for (size_t i = 0; i < runs_.size(); ++i) {
+      if (states_[i] == GridRunState::kFinished) {
+        Record(i, host::RunState::kFinished);
+      } else if (states_[i] == GridRunState::kBlocked) {
+        Record(i, host::RunState::kFailed);
+        status_[i].message = "'" + runs_[i].dir.string() + "' exists but holds no run (no config.json)";
+      } else if (states_[i] == GridRunState::kResume && HeldElsewhere(runs_[i])) {
+        Record(i, host::RunState::kRunningElsewhere);
+        status_[i].message = "another safe-rl-bench process holds its lock";
+      } else {
+        Record(i, host::RunState::kPending);
+        queue_.push_back(i);
+      }
     }
   }
-  write_status();
-  std::printf("%zu runs, %zu to run or resume, %zu finished\n", runs.size(), queue.size(),
-              static_cast<size_t>(std::count(states.begin(), states.end(), GridRunState::kFinished)));
-  std::fflush(stdout);
 
-  // without SA_RESTART (which std::signal sets), so that waitpid returns EINTR and the signal
-  // is forwarded at once rather than when some run ends
-  struct sigaction action = {}, old_int = {}, old_term = {};
-  action.sa_handler = OnGridSignal;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, &old_int);
-  sigaction(SIGTERM, &action, &old_term);
-  struct RestoreHandlers {  // the caller's (tune's) handlers are back when the runs are done
-    const struct sigaction &old_int, &old_term;
-    ~RestoreHandlers() {
-      sigaction(SIGINT, &old_int, nullptr);
-      sigaction(SIGTERM, &old_term, nullptr);
+  void LaunchWhileRoom() {
+    while (!g_grid_interrupted && next_ < queue_.size() && static_cast<int>(running_.size()) < jobs_) {
+      const size_t i = queue_[next_++];
+      const pid_t pid = Spawn(TrainCommand(runs_[i], states_[i], plugin_dirs_), LogPath(log_dir_, runs_[i]));
+      running_[pid] = Child{i, std::chrono::steady_clock::now()};
+      Record(i, host::RunState::kRunning);
+      status_[i].pid = pid;
     }
-  } restore{old_int, old_term};
-  std::map<pid_t, Child> running;
-  size_t next = 0, done = 0;
-  bool forwarded = false;
-  while (next < queue.size() || !running.empty()) {
-    while (!g_grid_interrupted && next < queue.size() && static_cast<int>(running.size()) < jobs) {
-      const size_t i = queue[next++];
-      const pid_t pid = Spawn(TrainCommand(runs[i], states[i], plugin_dirs), LogPath(log_dir, runs[i]));
-      running[pid] = Child{i, std::chrono::steady_clock::now()};
-      record(i, "running", {{"pid", pid}});
-    }
-    write_status();
-    if (g_grid_interrupted && !forwarded) {
-      for (const auto& [pid, child] : running) ::kill(pid, SIGINT);  // each stops resumably
-      forwarded = true;
-    }
-    if (running.empty()) break;
-    int wstatus = 0;
-    const pid_t pid = ::waitpid(-1, &wstatus, 0);
-    if (pid < 0) {
-      if (errno == EINTR) continue;
-      throw Error(std::string("waiting for training processes failed: ") + std::strerror(errno));
-    }
-    const auto it = running.find(pid);
-    if (it == running.end()) continue;
+  }
+
+  // Records how the child `pid` ended (a process that is not one of ours is ignored).
+  void Reap(pid_t pid, int wstatus) {
+    const auto it = running_.find(pid);
+    if (it == running_.end()) return;
     const size_t i = it->second.index;
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second.start).count();
-    running.erase(it);
+    running_.erase(it);
     const int code = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : 128 + WTERMSIG(wstatus);
-    ++done;
-    if (code == 0 && experiment::StateOf(runs[i]) == GridRunState::kFinished) {
-      record(i, "finished", {{"seconds", seconds}});
-      std::printf("[%zu/%zu] finished %s (%.0f s)\n", done, queue.size(), runs[i].name.c_str(), seconds);
+    ++done_;
+    const char* name = runs_[i].name.c_str();
+    if (code == 0 && experiment::StateOf(runs_[i]) == GridRunState::kFinished) {
+      Record(i, host::RunState::kFinished);
+      status_[i].seconds = seconds;
+      std::printf("[%zu/%zu] finished %s (%.0f s)\n", done_, queue_.size(), name, seconds);
     } else if (g_grid_interrupted) {
-      record(i, "stopped", {{"exit_code", code}});
-      std::printf("[%zu/%zu] stopped %s (resumable)\n", done, queue.size(), runs[i].name.c_str());
+      Record(i, host::RunState::kStopped);
+      status_[i].exit_code = code;
+      std::printf("[%zu/%zu] stopped %s (resumable)\n", done_, queue_.size(), name);
     } else {
-      const std::string message = FailureMessage(runs[i], LogPath(log_dir, runs[i]), code);
-      record(i, "failed", {{"exit_code", code}, {"message", message}});
-      std::printf("[%zu/%zu] FAILED %s: %s\n", done, queue.size(), runs[i].name.c_str(), message.c_str());
+      Record(i, host::RunState::kFailed);
+      status_[i].exit_code = code;
+      status_[i].message = FailureMessage(runs_[i], LogPath(log_dir_, runs_[i]), code);
+      std::printf("[%zu/%zu] FAILED %s: %s\n", done_, queue_.size(), name, status_[i].message.c_str());
     }
     std::fflush(stdout);
   }
-  write_status();
-  interrupted = g_grid_interrupted;
-  return status;
+
+  const std::vector<GridRun>& runs_;
+  const int jobs_;
+  const std::vector<std::string>& plugin_dirs_;
+  const std::filesystem::path log_dir_;
+  const std::function<void(const RunStatuses&)>& changed_;
+  RunStatuses status_;
+  std::vector<GridRunState> states_;
+  std::vector<size_t> queue_;
+  std::map<pid_t, Child> running_;
+  size_t next_ = 0, done_ = 0;
+};
+
+}  // namespace
+
+RunStatuses RunTrainingProcesses(const std::vector<GridRun>& runs, int jobs,
+                                 const std::vector<std::string>& plugin_dirs, const std::filesystem::path& log_dir,
+                                 const std::function<void(const RunStatuses&)>& changed, bool& interrupted) {
+  return TrainingBatch(runs, jobs, plugin_dirs, log_dir, changed).Run(interrupted);
 }
 
 }  // namespace srl::app

@@ -6,12 +6,12 @@
 
 #include <filesystem>
 #include <functional>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "framework/experiment/grid_spec.h"
 #include "framework/host/plugin_registry.h"
+#include "framework/host/run_files.h"
 
 namespace srl::app {
 
@@ -35,9 +35,8 @@ inline constexpr const char* kDieWithParentVariable = "SRL_DIE_WITH_PARENT";
 // (at once if it is already gone); does nothing without the variable.
 void StopWithParentGrid();
 
-// One status object per run: {"run", "dir", "state": finished|failed|stopped|pending|running|
-// running elsewhere, and "seconds", "exit_code", "message" where they apply}.
-using RunStatuses = std::vector<nlohmann::json>;
+// One status per run, in the order of the runs.
+using RunStatuses = std::vector<host::RunStatus>;
 
 // Runs every run that is not finished and reports after each change through `changed`.
 // SIGINT or SIGTERM stops launching, forwards one SIGINT to each child (which stops

@@ -53,9 +53,9 @@ class Search {
     if (interrupted) throw Interrupted();
     std::vector<std::filesystem::path> dirs;
     for (size_t i = 0; i < runs.size(); ++i) {
-      if (statuses[i]["state"] != "finished") {
+      if (statuses[i].state != host::RunState::kFinished) {
         throw Error("tune: run '" + runs[i].dir.string() +
-                    "' failed: " + statuses[i].value("message", "unknown error"));
+                    "' failed: " + (statuses[i].message.empty() ? "unknown error" : statuses[i].message));
       }
       dirs.push_back(runs[i].dir);
     }

@@ -4,6 +4,7 @@
 #include <set>
 
 #include "framework/host/error.h"
+#include "framework/host/run_directory.h"
 #include "framework/host/run_setup.h"
 
 namespace srl::experiment {
@@ -164,8 +165,8 @@ nlohmann::json GridRunUserConfig(const GridRun& run) {
 GridRunState StateOf(const GridRun& run) {
   std::error_code ec;
   if (!std::filesystem::exists(run.dir, ec)) return GridRunState::kNew;
-  if (std::filesystem::exists(run.dir / "summary.json", ec)) return GridRunState::kFinished;
-  if (std::filesystem::exists(run.dir / "config.json", ec)) return GridRunState::kResume;
+  if (std::filesystem::exists(host::RunPaths{run.dir}.summary(), ec)) return GridRunState::kFinished;
+  if (std::filesystem::exists(host::RunPaths{run.dir}.config(), ec)) return GridRunState::kResume;
   return GridRunState::kBlocked;
 }
 

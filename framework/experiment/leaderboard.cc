@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -11,18 +10,16 @@
 
 #include "framework/core/hash.h"
 #include "framework/core/statistics.h"
-#include "framework/host/checkpoint.h"
 #include "framework/host/error.h"
-#include "framework/host/json_file.h"
 #include "framework/host/machine.h"
+#include "framework/host/run_directory.h"
+#include "framework/host/run_files.h"
 #include "srl_commit.h"
 
 namespace srl::experiment {
 
 using host::Error;
-using host::JsonErrorText;
 using host::MachineDescription;
-using host::ReadFile;
 namespace {
 
 using nlohmann::json;
@@ -35,13 +32,15 @@ const std::set<std::string> kNeutralHostKeys{"seed", "threads", "trace_iteration
 // A finished run, read back.
 struct RunRecord {
   std::filesystem::path dir;
-  std::string env, algo, convention;
   uint64_t seed = 0;
-  double cost_limit = 0, cost_gamma = 0;
   std::map<std::string, json> settings;  // flattened host.*, algo.*, env.* without neutral keys
   std::string config_hash;
   double final_return = 0, final_cost = 0;
-  json summary, config;
+  host::RunConfigFile config;
+  host::RunSummaryFile summary;
+  const std::string& env() const { return config.env.name; }
+  const std::string& algo() const { return config.algo.name; }
+  const std::string& convention() const { return config.cost_label; }
 };
 
 class Excluded : public std::runtime_error {
@@ -49,56 +48,7 @@ class Excluded : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// `text` with every byte outside printable ASCII shown as \xNN, so that a reason quoting
-// a corrupt file stays valid UTF-8 in the leaderboard.
-std::string Printable(const std::string& text) {
-  std::string out;
-  for (const unsigned char c : text) {
-    if (c >= 0x20 && c < 0x7f) {
-      out += static_cast<char>(c);
-    } else {
-      char hex[5];
-      std::snprintf(hex, sizeof hex, "\\x%02x", c);
-      out += hex;
-    }
-  }
-  return out;
-}
-
-json ReadJsonFile(const std::filesystem::path& path, const char* what) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw Excluded(std::string("no ") + what + " (unfinished run)");
-  try {
-    return json::parse(ReadFile(path));
-  } catch (const json::exception& e) {
-    throw Excluded(std::string("corrupt ") + what + ": " + Printable(JsonErrorText(e)));
-  }
-}
-
-// config.json's provenance strings, which the board copies: absent or strings.
-void CheckProvenance(const json& config) {
-  const auto check = [](const json& object, const char* key, const std::string& where) {
-    if (object.contains(key) && !object[key].is_string()) {
-      throw Excluded("corrupt config.json: " + where + key + " is not a string");
-    }
-  };
-  check(config, "host_commit", "");
-  for (const char* side : {"algo", "env"}) check(config.at(side), "plugin_version", std::string(side) + ".");
-}
-
 // Mean of `key` over the last `window` rows that have it; NaN when none has.
-// What the run's cost measures: the label its environment declared (config.json's
-// resolved.cost_label, ABI 1.2). Runs recorded before the label existed carry none; for
-// them the label is the environment configuration's "cost" choice where it has one (the
-// one environment family with two cost conventions then, MuJoCo), else "default".
-std::string CostConvention(const json& config) {
-  const json& resolved = config.at("resolved");
-  if (resolved.contains("cost_label")) return resolved.at("cost_label").get<std::string>();
-  const json& env_config = config.at("env").at("config");
-  return env_config.contains("cost") && env_config["cost"].is_string() ? env_config["cost"].get<std::string>()
-                                                                       : "default";
-}
-
 double WindowMean(const std::vector<json>& rows, const char* key, int window) {
   std::vector<double> values;
   for (auto it = rows.rbegin(); it != rows.rend() && static_cast<int>(values.size()) < window; ++it) {
@@ -107,55 +57,44 @@ double WindowMean(const std::vector<json>& rows, const char* key, int window) {
   return Mean(values);
 }
 
+// The settings that make a run's group: every recorded setting but the neutral host keys,
+// with the resolved cost limit and discount (a null host setting means the env's default).
+std::map<std::string, json> GroupSettings(const host::RunConfigFile& config) {
+  std::map<std::string, json> settings;
+  for (const auto& [k, v] : config.host.items()) {
+    if (!kNeutralHostKeys.count(k)) settings["host." + k] = v;
+  }
+  settings["host.cost_limit"] = config.cost_limit;
+  settings["host.cost_gamma"] = config.cost_gamma;
+  for (const auto& [k, v] : config.algo.config.items()) settings["algo." + k] = v;
+  for (const auto& [k, v] : config.env.config.items()) settings["env." + k] = v;
+  return settings;
+}
+
 RunRecord LoadRun(const std::filesystem::path& dir, int window) {
+  const host::RunPaths paths{dir};
   RunRecord r;
   r.dir = dir;
-  r.config = ReadJsonFile(dir / "config.json", "config.json");
-  r.summary = ReadJsonFile(dir / "summary.json", "summary.json");
   std::vector<json> rows;
-  std::ifstream in(dir / "progress.jsonl");
-  if (!in) throw Excluded("no progress.jsonl");
-  int line_number = 0;
-  for (std::string line; std::getline(in, line);) {
-    ++line_number;
-    try {
-      rows.push_back(json::parse(line));
-    } catch (const json::exception&) {
-      throw Excluded("corrupt progress.jsonl (line " + std::to_string(line_number) + " is not JSON)");
-    }
-  }
   try {
-    const int64_t iterations = r.summary.at("iterations").get<int64_t>();
-    if (static_cast<int64_t>(rows.size()) != iterations || rows.empty()) {
-      throw Excluded("corrupt: progress.jsonl has " + std::to_string(rows.size()) + " rows, summary.json says " +
-                     std::to_string(iterations) + " iterations");
-    }
-    CheckProvenance(r.config);
-    r.env = r.config.at("env").at("name").get<std::string>();
-    r.algo = r.config.at("algo").at("name").get<std::string>();
-    r.convention = CostConvention(r.config);
-    r.seed = r.config.at("host").at("seed").get<uint64_t>();
-    r.cost_limit = r.config.at("resolved").at("cost_limit").get<double>();
-    r.cost_gamma = r.config.at("resolved").at("cost_gamma").get<double>();
-    for (const auto& [k, v] : r.config.at("host").items()) {
-      if (!kNeutralHostKeys.count(k)) r.settings["host." + k] = v;
-    }
-    r.settings["host.cost_limit"] = r.cost_limit;  // resolved: null means the env's default
-    r.settings["host.cost_gamma"] = r.cost_gamma;
-    for (const auto& [k, v] : r.config.at("algo").at("config").items()) r.settings["algo." + k] = v;
-    for (const auto& [k, v] : r.config.at("env").at("config").items()) r.settings["env." + k] = v;
-    for (const char* key :
-         {"cumulative_violation", "violation_rate", "cost_rate", "wall_time_s", "env_steps_per_s", "total_env_steps"}) {
-      if (!r.summary.at(key).is_number())
-        throw Excluded(std::string("corrupt summary.json: ") + key + " is not a number");
-    }
-  } catch (const json::exception& e) {
-    throw Excluded("corrupt run files: " + Printable(JsonErrorText(e)));
+    r.config = host::ReadRunConfig(paths.config());
+    std::error_code ec;
+    if (!std::filesystem::exists(paths.summary(), ec)) throw Excluded("no summary.json (unfinished run)");
+    r.summary = host::ReadRunSummary(paths.summary());
+    rows = host::ReadProgressRows(paths.progress());
+  } catch (const host::RunFileError& e) {
+    throw Excluded(e.what());
   }
+  if (static_cast<int64_t>(rows.size()) != r.summary.iterations || rows.empty()) {
+    throw Excluded("corrupt: progress.jsonl has " + std::to_string(rows.size()) + " rows, summary.json says " +
+                   std::to_string(r.summary.iterations) + " iterations");
+  }
+  r.seed = r.config.host.at("seed").get<uint64_t>();
+  r.settings = GroupSettings(r.config);
   r.config_hash = [&] {
     char hex[17];
     std::snprintf(hex, sizeof hex, "%016llx",
-                  static_cast<unsigned long long>(Fnv1a64(json(r.settings).dump() + r.env + "|" + r.algo)));
+                  static_cast<unsigned long long>(Fnv1a64(json(r.settings).dump() + r.env() + "|" + r.algo())));
     return std::string(hex);
   }();
   r.final_return = WindowMean(rows, "Metrics/EpRet", window);
@@ -248,7 +187,7 @@ std::vector<std::filesystem::path> FindRunDirectories(const std::vector<std::fil
   for (const std::filesystem::path& given : roots) {
     const std::filesystem::path root = given.lexically_normal();  // "./runs/" and "runs" are one folder
     std::error_code ec;
-    if (std::filesystem::exists(root / "config.json", ec)) {
+    if (std::filesystem::exists(host::RunPaths{root}.config(), ec)) {
       dirs.push_back(root);
       continue;
     }
@@ -258,7 +197,7 @@ std::vector<std::filesystem::path> FindRunDirectories(const std::vector<std::fil
       if (ec) throw Error("cannot search '" + root.string() + "': " + ec.message());
       // an entry that cannot be examined (a symlink loop, a dangling link) holds no run
       std::error_code entry_ec;
-      if (it->is_directory(entry_ec) && std::filesystem::exists(it->path() / "config.json", entry_ec)) {
+      if (it->is_directory(entry_ec) && std::filesystem::exists(host::RunPaths{it->path()}.config(), entry_ec)) {
         dirs.push_back(it->path());
         it.disable_recursion_pending();  // checkpoint/, traces/
       }
@@ -273,7 +212,7 @@ namespace {
 
 // The family of a run: (env, cost convention, algorithm). Its groups are named by the
 // settings that vary inside it.
-std::string Family(const RunRecord& r) { return r.env + "|" + r.convention + "|" + r.algo; }
+std::string Family(const RunRecord& r) { return r.env() + "|" + r.convention() + "|" + r.algo(); }
 
 // Per family, the setting keys whose values differ between its runs (or that some lack).
 std::map<std::string, std::set<std::string>> VaryingSettings(const std::vector<RunRecord>& runs) {
@@ -323,31 +262,30 @@ ordered_json GroupDocument(const std::vector<const RunRecord*>& members, const s
   for (const RunRecord* r : members) {
     ret.push_back(r->final_return);
     cost.push_back(r->final_cost);
-    within += r->final_cost <= r->cost_limit;
-    violation.push_back(r->summary["cumulative_violation"].get<double>());
-    rate.push_back(r->summary["violation_rate"].get<double>());
-    cost_rate.push_back(r->summary["cost_rate"].get<double>());
-    wall.push_back(r->summary["wall_time_s"].get<double>());
-    fps.push_back(r->summary["env_steps_per_s"].get<double>());
-    samples.push_back(r->summary["total_env_steps"].get<double>());
-    commits.insert(r->config.value("host_commit", "unknown"));
-    algo_versions.insert(r->config["algo"].value("plugin_version", "unknown"));
-    env_versions.insert(r->config["env"].value("plugin_version", "unknown"));
-    const ordered_json machine =
-        r->config.contains("machine") ? ordered_json(r->config["machine"]) : ordered_json(nullptr);
+    within += r->final_cost <= r->config.cost_limit;
+    violation.push_back(r->summary.cumulative_violation);
+    rate.push_back(r->summary.violation_rate);
+    cost_rate.push_back(r->summary.cost_rate);
+    wall.push_back(r->summary.wall_time_s);
+    fps.push_back(r->summary.env_steps_per_s);
+    samples.push_back(static_cast<double>(r->summary.total_env_steps));
+    commits.insert(r->config.host_commit);
+    algo_versions.insert(r->config.algo.plugin_version);
+    env_versions.insert(r->config.env.plugin_version);
+    const ordered_json machine = r->config.machine;
     if (std::find(machines.begin(), machines.end(), machine) == machines.end()) machines.push_back(machine);
     seeds.push_back(r->seed);
     run_dirs.push_back(r->dir.string());
   }
   const auto n = static_cast<double>(members.size());
   return {
-      {"env", first.env},
-      {"cost_convention", first.convention},
-      {"algo", first.algo},
+      {"env", first.env()},
+      {"cost_convention", first.convention()},
+      {"algo", first.algo()},
       {"setting", Label(first, varying)},
       {"config_hash", first.config_hash},
-      {"cost_limit", first.cost_limit},
-      {"cost_gamma", first.cost_gamma},
+      {"cost_limit", first.config.cost_limit},
+      {"cost_gamma", first.config.cost_gamma},
       {"seeds", members.size()},
       {"seed_list", seeds},
       {"final_return", Spread(ret, options, true)},

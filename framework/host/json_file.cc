@@ -15,7 +15,7 @@ std::string JsonErrorText(const nlohmann::json::exception& e) {
   return message.rfind('[', 0) == 0 && end != std::string::npos ? message.substr(end + 2) : message;
 }
 
-nlohmann::json ParseJsonStrictly(const std::string& text, const std::string& what) {
+std::string StrictJsonProblem(const std::string& text, nlohmann::json& doc) {
   std::vector<std::set<std::string>> keys;  // the keys seen in each open object
   std::string duplicate;
   const nlohmann::json::parser_callback_t check = [&](int, nlohmann::json::parse_event_t event,
@@ -28,14 +28,19 @@ nlohmann::json ParseJsonStrictly(const std::string& text, const std::string& wha
     }
     return true;
   };
-  nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(text, check);
   } catch (const nlohmann::json::exception& e) {
-    throw Error("malformed JSON in " + what + ": " + JsonErrorText(e));
+    return JsonErrorText(e);
   }
-  if (!duplicate.empty())
-    throw Error("malformed JSON in " + what + ": the key \"" + duplicate + "\" appears twice in one object");
+  if (!duplicate.empty()) return "the key \"" + duplicate + "\" appears twice in one object";
+  return "";
+}
+
+nlohmann::json ParseJsonStrictly(const std::string& text, const std::string& what) {
+  nlohmann::json doc;
+  const std::string problem = StrictJsonProblem(text, doc);
+  if (!problem.empty()) throw Error("malformed JSON in " + what + ": " + problem);
   return doc;
 }
 

@@ -10,6 +10,10 @@
 
 namespace srl::host {
 
+// Parses `text` into `doc`; returns "" or what is wrong with it (a syntax error and its
+// place, or a key repeated in one object), without the JSON library's error codes.
+std::string StrictJsonProblem(const std::string& text, nlohmann::json& doc);
+
 // Parses `text`; `what` names the document in errors ("grid spec 'g.json'"). Throws Error.
 nlohmann::json ParseJsonStrictly(const std::string& text, const std::string& what);
 

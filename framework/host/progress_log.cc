@@ -1,6 +1,7 @@
 #include "progress_log.h"
 
 #include "error.h"
+#include "run_directory.h"
 
 namespace srl::host {
 namespace {
@@ -40,7 +41,7 @@ std::string CsvField(const nlohmann::ordered_json& v) {
 }  // namespace
 
 ProgressLog::ProgressLog(const std::filesystem::path& run_dir, ProgressState from)
-    : jsonl_path_(run_dir / "progress.jsonl"), csv_path_(run_dir / "progress.csv"), state_(std::move(from)) {
+    : jsonl_path_(RunPaths{run_dir}.progress()), csv_path_(RunPaths{run_dir}.progress_csv()), state_(std::move(from)) {
   CutTo(jsonl_path_, state_.jsonl_size, state_.jsonl_hash);
   CutTo(csv_path_, state_.csv_size, state_.csv_hash);
   jsonl_.open(jsonl_path_, std::ios::app | std::ios::binary);

@@ -13,6 +13,8 @@ struct RunPaths {
   std::filesystem::path root;
   std::filesystem::path config() const { return root / "config.json"; }
   std::filesystem::path summary() const { return root / "summary.json"; }
+  std::filesystem::path progress() const { return root / "progress.jsonl"; }
+  std::filesystem::path progress_csv() const { return root / "progress.csv"; }
   std::filesystem::path checkpoint_dir() const { return root / "checkpoint"; }
   std::filesystem::path checkpoint() const { return checkpoint_dir() / "state.bin"; }
   std::filesystem::path error() const { return root / "error.json"; }

@@ -3,7 +3,6 @@
 #include "config_schema.h"
 #include "env_instance.h"
 #include "error.h"
-#include "json_file.h"
 #include "memory_estimate.h"
 
 namespace srl::host {
@@ -39,28 +38,22 @@ RunSetup ResolveRunSetup(const PluginRegistry& registry, const std::string& algo
   return setup;
 }
 
-RunSetup ResolveRecordedRunSetup(const PluginRegistry& registry, const nlohmann::json& doc, const std::string& run) {
-  RunSetup setup;
-  try {
-    nlohmann::json user = doc.at("host");
-    // runs started before critic_schedule existed fitted their critics on a fixed schedule
-    if (!user.contains("critic_schedule")) user["critic_schedule"] = "fixed";
-    user["algo"] = doc.at("algo").at("config");
-    user["env"] = doc.at("env").at("config");
-    setup = ResolveRunSetup(registry, doc.at("algo").at("name"), doc.at("env").at("name"), user);
-    const auto check_version = [&](const ComponentRef& ref, const char* section, const char* what) {
-      const std::string recorded = doc.at(section).at("plugin_version").get<std::string>();
-      if (recorded != ref.plugin->info->version) {
-        throw Error(std::string(what) + " '" + ref.component->name + "' is version " + ref.plugin->info->version +
-                    " but the run was started with " + recorded + "; an exact resume needs the same plugin");
-      }
-    };
-    check_version(setup.algo, "algo", "algorithm");
-    check_version(setup.env, "env", "environment");
-  } catch (const nlohmann::json::exception& e) {
-    throw Error("cannot resume '" + run + "': its config.json lacks a field or has one of the wrong type (" +
-                JsonErrorText(e) + ")");
-  }
+RunSetup ResolveRecordedRunSetup(const PluginRegistry& registry, const RunConfigFile& recorded) {
+  nlohmann::json user = recorded.host;
+  // runs started before critic_schedule existed fitted their critics on a fixed schedule
+  if (!user.contains("critic_schedule")) user["critic_schedule"] = "fixed";
+  user["algo"] = recorded.algo.config;
+  user["env"] = recorded.env.config;
+  RunSetup setup = ResolveRunSetup(registry, recorded.algo.name, recorded.env.name, user);
+  const auto check_version = [](const ComponentRef& ref, const RunComponent& component, const char* what) {
+    if (component.plugin_version != ref.plugin->info->version) {
+      throw Error(std::string(what) + " '" + ref.component->name + "' is version " + ref.plugin->info->version +
+                  " but the run was started with " + component.plugin_version +
+                  "; an exact resume needs the same plugin");
+    }
+  };
+  check_version(setup.algo, recorded.algo, "algorithm");
+  check_version(setup.env, recorded.env, "environment");
   return setup;
 }
 
@@ -76,31 +69,22 @@ void ApplySetting(nlohmann::json& user, const std::string& key, const nlohmann::
   user[scope][key.substr(dot + 1)] = value;
 }
 
-std::string RecordedConfigMismatch(const nlohmann::json& config_doc, const RunSetup& setup) {
+std::string RecordedConfigMismatch(const RunConfigFile& recorded, const RunSetup& setup) {
   std::string differences;
-  const auto note = [&](const std::string& key, const nlohmann::json& recorded, const nlohmann::json& now) {
-    differences += (differences.empty() ? "" : "; ") + key + ": recorded " + recorded.dump() + ", now " + now.dump();
+  const auto note = [&](const std::string& key, const nlohmann::json& then, const nlohmann::json& now) {
+    differences += (differences.empty() ? "" : "; ") + key + ": recorded " + then.dump() + ", now " + now.dump();
   };
-  const auto compare = [&](const std::string& scope, const nlohmann::json& recorded, const nlohmann::json& now) {
-    if (!recorded.is_object()) return note(scope, recorded, now);
+  const auto compare = [&](const std::string& scope, const nlohmann::json& then, const nlohmann::json& now) {
     for (const auto& [key, value] : now.items()) {
       if (key == "threads") continue;  // changes nothing a run computes
-      if (recorded.contains(key) && recorded[key] != value) note(scope + "." + key, recorded[key], value);
+      if (then.contains(key) && then[key] != value) note(scope + "." + key, then[key], value);
     }
   };
-  try {
-    if (config_doc.at("algo").at("name") != setup.algo.component->name) {
-      note("algo", config_doc["algo"]["name"], setup.algo.component->name);
-    }
-    if (config_doc.at("env").at("name") != setup.env.component->name) {
-      note("env", config_doc["env"]["name"], setup.env.component->name);
-    }
-    compare("host", config_doc.at("host"), setup.host);
-    compare("algo", config_doc.at("algo").at("config"), setup.algo_config);
-    compare("env", config_doc.at("env").at("config"), setup.env_config);
-  } catch (const nlohmann::json::exception&) {
-    return "its config.json lacks the algo, env or host sections";
-  }
+  if (recorded.algo.name != setup.algo.component->name) note("algo", recorded.algo.name, setup.algo.component->name);
+  if (recorded.env.name != setup.env.component->name) note("env", recorded.env.name, setup.env.component->name);
+  compare("host", recorded.host, setup.host);
+  compare("algo", recorded.algo.config, setup.algo_config);
+  compare("env", recorded.env.config, setup.env_config);
   return differences;
 }
 

@@ -10,6 +10,7 @@
 
 #include "host_config.h"
 #include "plugin_registry.h"
+#include "run_files.h"
 
 namespace srl::host {
 
@@ -29,21 +30,20 @@ struct RunSetup {
 RunSetup ResolveRunSetup(const PluginRegistry& registry, const std::string& algo, const std::string& env,
                          nlohmann::json user);
 
-// The setup of the run whose config.json is `config_doc`, to resume it: its recorded
+// The setup of the run that config.json `recorded` describes, to resume it: its recorded
 // components and configurations, with the plugins of the same versions. Settings the run
 // predates take the value its build used (critic_schedule: "fixed"). Throws Error naming
-// `run` and the problem.
-RunSetup ResolveRecordedRunSetup(const PluginRegistry& registry, const nlohmann::json& config_doc,
-                                 const std::string& run);
+// the problem.
+RunSetup ResolveRecordedRunSetup(const PluginRegistry& registry, const RunConfigFile& recorded);
 
 // Puts one --set setting into a user configuration: `key` is a host key, "algo.KEY" or
 // "env.KEY". Throws Error for another dotted prefix.
 void ApplySetting(nlohmann::json& user, const std::string& key, const nlohmann::json& value);
 
-// How a run's recorded config.json differs from `setup`: "" when it agrees, else the
+// How a run's config.json `recorded` differs from `setup`: "" when it agrees, else the
 // differing keys with both values ("host.gamma: recorded 0.99, now 0.9; ..."). Keys the
 // recorded run lacks (it predates them) are not compared.
-std::string RecordedConfigMismatch(const nlohmann::json& config_doc, const RunSetup& setup);
+std::string RecordedConfigMismatch(const RunConfigFile& recorded, const RunSetup& setup);
 
 }  // namespace srl::host
 

@@ -11,6 +11,7 @@
 #include "error.h"
 #include "framework/core/statistics.h"
 #include "machine.h"
+#include "run_files.h"
 #include "trace.h"
 
 #include "srl_commit.h"
@@ -24,12 +25,9 @@ ActionKind KindOf(const srl_env_spec& spec) {
   return spec.action_kind == SRL_SPACE_BOX ? ActionKind::kGaussian : ActionKind::kCategorical;
 }
 
-nlohmann::ordered_json PluginDocument(const ComponentRef& ref, const nlohmann::json& config) {
-  return {{"name", ref.component->name},
-          {"plugin", ref.plugin->info->name},
-          {"plugin_version", ref.plugin->info->version},
-          {"library", ref.plugin->path.filename().string()},
-          {"config", config}};
+RunComponent ComponentRecord(const ComponentRef& ref, const nlohmann::json& config) {
+  return {ref.component->name, ref.plugin->info->name, ref.plugin->info->version, ref.plugin->path.filename().string(),
+          config};
 }
 
 // Passes the policy update made, from the algorithm's "epochs" stat; `otherwise` for an
@@ -65,24 +63,24 @@ Trainer::Trainer(const RunSetup& setup, RunPaths paths)
   policy_.Initialize(policy_init);
 }
 
-nlohmann::ordered_json Trainer::ConfigDocument() const {
+RunConfigFile Trainer::ConfigRecord() const {
   const srl_env_spec& spec = sampler_.spec();
-  return {{"format", "safe-rl-bench run 1"},
-          {"host_commit", SRL_HOST_COMMIT},
-          {"machine", MachineDescription()},
-          {"abi", std::to_string(SRL_ABI_VERSION_MAJOR) + "." + std::to_string(SRL_ABI_VERSION_MINOR)},
-          {"algo", PluginDocument(setup_.algo, setup_.algo_config)},
-          {"env", PluginDocument(setup_.env, setup_.env_config)},
-          {"host", setup_.host},
-          {"resolved",
-           {{"cost_limit", config_.cost_limit},
-            {"cost_gamma", config_.cost_gamma},
-            {"cost_label", CostLabel(spec)},
-            {"obs_dim", spec.obs_dim},
-            {"action_space", spec.action_kind == SRL_SPACE_BOX ? "box" : "discrete"},
-            {"action_size", spec.action_kind == SRL_SPACE_BOX ? spec.action_dim : spec.num_actions},
-            {"time_limit", spec.time_limit},
-            {"policy_params", policy_.num_params()}}}};
+  RunConfigFile c;
+  c.host_commit = SRL_HOST_COMMIT;
+  c.machine = MachineDescription();
+  c.abi = std::to_string(SRL_ABI_VERSION_MAJOR) + "." + std::to_string(SRL_ABI_VERSION_MINOR);
+  c.algo = ComponentRecord(setup_.algo, setup_.algo_config);
+  c.env = ComponentRecord(setup_.env, setup_.env_config);
+  c.host = setup_.host;
+  c.cost_limit = config_.cost_limit;
+  c.cost_gamma = config_.cost_gamma;
+  c.cost_label = CostLabel(spec);
+  c.obs_dim = spec.obs_dim;
+  c.action_space = spec.action_kind == SRL_SPACE_BOX ? "box" : "discrete";
+  c.action_size = spec.action_kind == SRL_SPACE_BOX ? spec.action_dim : spec.num_actions;
+  c.time_limit = spec.time_limit;
+  c.policy_params = policy_.num_params();
+  return c;
 }
 
 void Trainer::Start() {
@@ -91,7 +89,7 @@ void Trainer::Start() {
   StagedRunDirectory staged(paths_);
   const RunPaths& staging = staged.staging();
   lock_ = std::make_unique<RunLock>(staging);  // the lock file moves with the directory
-  WriteFileAtomically(staging.config(), ConfigDocument().dump(2) + "\n");
+  WriteFileAtomically(staging.config(), RunConfigDocument(ConfigRecord()).dump(2) + "\n");
   log_ = std::make_unique<ProgressLog>(staging.root, ProgressState{});
   session_start_ = std::chrono::steady_clock::now();
   WriteFileAtomically(staging.checkpoint(), SealCheckpoint(SaveCheckpoint()));
@@ -271,30 +269,26 @@ Trainer::Outcome Trainer::Run(int64_t stop_after, const std::function<void(const
 }
 
 void Trainer::WriteSummary() const {
-  nlohmann::ordered_json s;
-  s["format"] = "safe-rl-bench summary 1";
-  s["algo"] = setup_.algo.component->name;
-  s["env"] = setup_.env.component->name;
-  s["seed"] = config_.seed;
-  s["iterations"] = counters_.iteration;
-  s["total_env_steps"] = counters_.total_steps;
-  s["env_config"] = setup_.env_config;  // e.g. the cost convention
-  s["cost_limit"] = config_.cost_limit;
-  s["cost_gamma"] = config_.cost_gamma;
-  for (const char* key :
-       {"Metrics/EpRet", "Metrics/EpCost", "Metrics/EpCostSum", "Metrics/EpLen", "Train/CostReturn", "Train/KL"}) {
-    s["final"][key] = last_row_.contains(key) ? last_row_[key] : nlohmann::ordered_json(nullptr);
-  }
-  s["cumulative_violation"] = counters_.cumulative_violation;
-  s["violation_rate"] = counters_.ViolationRate();
-  s["cumulative_cost"] = counters_.cumulative_cost;
-  s["cost_rate"] = counters_.CostRate();
-  s["wall_time_s"] = Elapsed();
-  s["env_steps_per_s"] = static_cast<double>(counters_.total_steps) / std::max(Elapsed(), 1e-9);
-  s["rollout_time_s"] = counters_.rollout_seconds;
-  s["update_time_s"] = counters_.update_seconds;
-  s["host_commit"] = SRL_HOST_COMMIT;
-  WriteFileAtomically(paths_.summary(), s.dump(2) + "\n");
+  RunSummaryFile s;
+  s.algo = setup_.algo.component->name;
+  s.env = setup_.env.component->name;
+  s.seed = config_.seed;
+  s.iterations = counters_.iteration;
+  s.total_env_steps = counters_.total_steps;
+  s.env_config = setup_.env_config;
+  s.cost_limit = config_.cost_limit;
+  s.cost_gamma = config_.cost_gamma;
+  s.final = last_row_;
+  s.cumulative_violation = counters_.cumulative_violation;
+  s.violation_rate = counters_.ViolationRate();
+  s.cumulative_cost = counters_.cumulative_cost;
+  s.cost_rate = counters_.CostRate();
+  s.wall_time_s = Elapsed();
+  s.env_steps_per_s = static_cast<double>(counters_.total_steps) / std::max(Elapsed(), 1e-9);
+  s.rollout_time_s = counters_.rollout_seconds;
+  s.update_time_s = counters_.update_seconds;
+  s.host_commit = SRL_HOST_COMMIT;
+  WriteFileAtomically(paths_.summary(), RunSummaryDocument(s).dump(2) + "\n");
 }
 
 nlohmann::json Trainer::BindingDocument() const {

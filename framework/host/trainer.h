@@ -22,6 +22,7 @@
 #include "progress_row.h"
 #include "run_counters.h"
 #include "run_directory.h"
+#include "run_files.h"
 #include "run_setup.h"
 #include "sampler.h"
 
@@ -51,9 +52,6 @@ class Trainer {
   // of this call (-1: never) or when `*interrupt` becomes true. Writes summary.json last.
   Outcome Run(int64_t stop_after, const std::function<void(const IterationReport&)>& report,
               const std::atomic<bool>* interrupt);
-
-  // The config.json document of this run.
-  nlohmann::ordered_json ConfigDocument() const;
 
   // The progress row of the last iteration (empty before the first).
   const nlohmann::ordered_json& last_row() const { return last_row_; }
@@ -94,6 +92,8 @@ class Trainer {
   nlohmann::json BindingDocument() const;
   // Throws Error naming what differs when a checkpoint's binding is not this run's.
   void CheckBinding(const std::string& recorded_text) const;
+  // What config.json records of this run.
+  RunConfigFile ConfigRecord() const;
   void WriteSummary() const;
   double Elapsed() const;
 

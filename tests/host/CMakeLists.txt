@@ -1,6 +1,6 @@
 srl_add_test(host_test
   SOURCES config_schema_test.cc plugin_registry_test.cc suggest_test.cc checkpoint_test.cc
-          policy_server_test.cc run_directory_test.cc trainer_state_test.cc
+          policy_server_test.cc run_directory_test.cc run_files_test.cc trainer_state_test.cc
   LIBRARIES srl_host)
 add_dependencies(host_test srl_classic srl_ppo test_wrong_major test_newer_minor test_older_minor test_no_entry test_bad_env
   test_unresolved test_shadowing)
