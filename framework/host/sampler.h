@@ -62,6 +62,8 @@ class Sampler {
   const std::vector<Rng>& action_rngs() const { return action_rngs_; }
 
  private:
+  class Batch;  // one Collect call (sampler.cc)
+
   const HostConfig& config_;
   std::vector<std::unique_ptr<EnvInstance>> envs_;
   std::vector<Rng> reset_rngs_, action_rngs_;
