@@ -22,6 +22,7 @@
 #include "framework/host/run_directory.h"
 #include "framework/host/run_files.h"
 #include "framework/host/run_setup.h"
+#include "stop_signals.h"
 
 extern char** environ;
 
@@ -166,30 +167,6 @@ void StopWithParentGrid() {
 
 namespace {
 
-// Blocks SIGINT and SIGTERM's default action for its lifetime: they set g_grid_interrupted,
-// without SA_RESTART (which std::signal sets), so that waitpid returns EINTR and the signal
-// is forwarded at once rather than when some run ends. The caller's (tune's) handlers are
-// back afterwards.
-class GridSignalHandlers {
- public:
-  GridSignalHandlers() {
-    struct sigaction action = {};
-    action.sa_handler = OnGridSignal;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, &old_int_);
-    sigaction(SIGTERM, &action, &old_term_);
-  }
-  ~GridSignalHandlers() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-  GridSignalHandlers(const GridSignalHandlers&) = delete;
-  GridSignalHandlers& operator=(const GridSignalHandlers&) = delete;
-
- private:
-  struct sigaction old_int_ = {}, old_term_ = {};
-};
-
 // One RunTrainingProcesses call: the runs' statuses, the queue of runs to start, and the
 // children running now.
 class TrainingBatch {
@@ -206,7 +183,7 @@ class TrainingBatch {
     std::printf("%zu runs, %zu to run or resume, %zu finished\n", runs_.size(), queue_.size(),
                 static_cast<size_t>(std::count(states_.begin(), states_.end(), GridRunState::kFinished)));
     std::fflush(stdout);
-    const GridSignalHandlers handlers;
+    const ScopedStopSignals handlers(OnGridSignal);  // the caller's (tune's) are back afterwards
     bool forwarded = false;
     while (next_ < queue_.size() || !running_.empty()) {
       LaunchWhileRoom();

@@ -16,6 +16,7 @@
 #include "framework/host/error.h"
 #include "framework/host/json_file.h"
 #include "framework/host/run_directory.h"
+#include "stop_signals.h"
 #include "training_processes.h"
 
 namespace srl::app {
@@ -174,13 +175,9 @@ double CostConstraint(unsigned, const double* u, double*, void* data) {
   });
 }
 
-}  // namespace
-
-int RunTune(const std::string& spec_path, int jobs, const std::vector<std::string>& plugin_dirs,
-            const host::PluginRegistry& registry) {
-  const json doc = host::ReadJsonFileStrictly(spec_path, "tune spec");
-  const experiment::TuneSpec spec = experiment::ParseTuneSpec(doc, std::filesystem::current_path());
-  // every setting, at the start and at both corners of the box, is checked before any run
+// Checks every setting of the search, at the start and at both corners of the box, before
+// any run: unknown names, bad values and changed runs fail here.
+void CheckTunePoints(const experiment::TuneSpec& spec, const host::PluginRegistry& registry) {
   std::vector<double> init, lowest, highest;
   for (const experiment::TuneParameter& p : spec.parameters) {
     init.push_back(p.init);
@@ -189,46 +186,59 @@ int RunTune(const std::string& spec_path, int jobs, const std::vector<std::strin
   }
   for (const std::vector<double>& point : {init, lowest, highest})
     CheckRuns(experiment::TunePointRuns(spec, point), registry);
-  host::CreateFolder(spec.out, "tune folder");
-  const host::RunLock lock(host::RunPaths{spec.out});  // one search at a time writes tune.json
+}
 
+// The optimizer over the unit box, with the spec's budget; `start` gets the initial point.
+nlopt::opt MakeOptimizer(const experiment::TuneSpec& spec, std::vector<double>& start) {
   const auto n = static_cast<unsigned>(spec.parameters.size());
   nlopt::opt opt(spec.method == "cobyla" ? nlopt::LN_COBYLA : nlopt::LN_BOBYQA, n);
-  std::vector<double> x;
-  for (const experiment::TuneParameter& p : spec.parameters) x.push_back((p.init - p.min) / (p.max - p.min));
+  start.clear();
+  for (const experiment::TuneParameter& p : spec.parameters) start.push_back((p.init - p.min) / (p.max - p.min));
   opt.set_lower_bounds(std::vector<double>(n, 0.0));
   opt.set_upper_bounds(std::vector<double>(n, 1.0));
   opt.set_initial_step(std::vector<double>(n, 0.25));
   opt.set_maxeval(spec.max_evaluations);
   if (spec.max_seconds > 0) opt.set_maxtime(spec.max_seconds);
   opt.set_xtol_abs(std::vector<double>(n, 1e-6));  // finer than the 6-digit rounding of a point
+  return opt;
+}
 
+// Points g_tune_opt at an optimizer while the search runs, so that a signal stops it.
+class StoppableBy {
+ public:
+  explicit StoppableBy(nlopt::opt& opt) { g_tune_opt = &opt; }
+  ~StoppableBy() { g_tune_opt = nullptr; }
+  StoppableBy(const StoppableBy&) = delete;
+  StoppableBy& operator=(const StoppableBy&) = delete;
+};
+
+}  // namespace
+
+int RunTune(const std::string& spec_path, int jobs, const std::vector<std::string>& plugin_dirs,
+            const host::PluginRegistry& registry) {
+  const json doc = host::ReadJsonFileStrictly(spec_path, "tune spec");
+  const experiment::TuneSpec spec = experiment::ParseTuneSpec(doc, std::filesystem::current_path());
+  CheckTunePoints(spec, registry);
+  host::CreateFolder(spec.out, "tune folder");
+  const host::RunLock lock(host::RunPaths{spec.out});  // one search at a time writes tune.json
+
+  std::vector<double> x;
+  nlopt::opt opt = MakeOptimizer(spec, x);
   Search search(spec, spec_path, jobs, plugin_dirs);
   Callback callback{&search, &spec, "", false};
   opt.set_max_objective(&Objective, &callback);
   if (spec.method == "cobyla") opt.add_inequality_constraint(&CostConstraint, &callback, 0.0);
   std::string outcome;
   g_tune_interrupted = false;
-  g_tune_opt = &opt;
-  struct sigaction action = {}, old_int = {}, old_term = {};
-  action.sa_handler = OnTuneSignal;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, &old_int);
-  sigaction(SIGTERM, &action, &old_term);
-  const auto restore = [&] {
-    g_tune_opt = nullptr;
-    sigaction(SIGINT, &old_int, nullptr);
-    sigaction(SIGTERM, &old_term, nullptr);
-  };
   try {
+    const ScopedStopSignals signals(OnTuneSignal);
+    const StoppableBy stoppable(opt);
     double best = 0.0;
     const nlopt::result result = opt.optimize(x, best);
-    restore();
     outcome = result == nlopt::MAXTIME_REACHED
                   ? "stopped at max_seconds"
                   : "finished (NLopt result " + std::to_string(static_cast<int>(result)) + ")";
   } catch (const nlopt::forced_stop&) {
-    restore();
     if (callback.interrupted || g_tune_interrupted) {
       search.Write("interrupted");
       std::fprintf(stderr, "tune: interrupted; run the same command again to continue\n");
@@ -237,11 +247,7 @@ int RunTune(const std::string& spec_path, int jobs, const std::vector<std::strin
     search.Write("failed: " + callback.error);
     throw Error(callback.error);
   } catch (const nlopt::roundoff_limited&) {
-    restore();
     outcome = "finished (NLopt: roundoff limited)";
-  } catch (...) {
-    restore();
-    throw;
   }
   search.Write(outcome);
   std::printf("tune: %s after %zu evaluations; see %s\n", outcome.c_str(), search.log().size(),

@@ -35,8 +35,7 @@ Sampler::Sampler(const ComponentRef& env, const nlohmann::json& env_config, cons
 // instance's outcome); then Finish.
 class Sampler::Batch {
  public:
-  Batch(Sampler& sampler, Policy<NetScalar>& policy, RunningNormalizer& normalizer, bool record_metrics,
-        Rollout& out)
+  Batch(Sampler& sampler, Policy<NetScalar>& policy, RunningNormalizer& normalizer, bool record_metrics, Rollout& out)
       : sampler_(sampler),
         spec_(sampler.spec()),
         config_(sampler.config_),
@@ -58,8 +57,7 @@ class Sampler::Batch {
     for (int64_t t = 0; t < steps_; ++t) {
       Act(t);
       sampler_.pool_.ParallelFor(v_, [&](int i) {
-        sampler_.envs_[i]->Step({sampler_.env_actions_.col(i).data(), size_t(spec_.action_dim)},
-                                sampler_.results_[i]);
+        sampler_.envs_[i]->Step({sampler_.env_actions_.col(i).data(), size_t(spec_.action_dim)}, sampler_.results_[i]);
       });
       for (int i = 0; i < v_; ++i) Record(i, t);
     }
