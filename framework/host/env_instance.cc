@@ -13,18 +13,9 @@
 namespace srl::host {
 
 EnvInstance::EnvInstance(const ComponentRef& ref, const nlohmann::json& config)
-    : api_(ref.env_api()), name_(ref.component->name) {
-  const std::string json = config.dump();
-  const srl_status status = api_->create(name_.c_str(), json.c_str(), &handle_, &err_);
-  if (status != SRL_OK || handle_ == nullptr) Fail("create", status);
-  try {
-    const srl_status spec_status = api_->spec(handle_, &spec_, &err_);
-    if (spec_status != SRL_OK) Fail("spec", spec_status);
-    CheckEnvSpec(spec_, name_);
-  } catch (...) {
-    api_->destroy(handle_);  // the destructor does not run for a constructor that throws
-    throw;
-  }
+    : env_(ref.env_api(), "environment", ref.component->name, config) {
+  env_.Check("spec", env_.api().spec(env_.handle(), &spec_, env_.err()));
+  CheckEnvSpec(spec_, ref.component->name);
 }
 
 void CheckEnvSpec(const srl_env_spec& s, const std::string& name) {
@@ -75,32 +66,25 @@ std::string CostLabel(const srl_env_spec& spec) {
   return present && spec.cost_label != nullptr ? spec.cost_label : "default";
 }
 
-EnvInstance::~EnvInstance() { api_->destroy(handle_); }
-
 std::vector<std::string> EnvInstance::metric_names() const {
   return std::vector<std::string>(spec_.metric_names, spec_.metric_names + spec_.num_metrics);
 }
 
-void EnvInstance::Fail(const char* call, srl_status status) const {
-  throw Error("environment '" + name_ + "' " + call + "() failed (status " + std::to_string(status) + "): " + message_);
-}
-
 void EnvInstance::CheckFinite(const char* what, std::span<const double> values) const {
   if (const auto i = FirstNonFinite(values)) {
-    throw Error("environment '" + name_ + "' returned a non-finite " + what + " (element " + std::to_string(*i) +
-                " is " + std::to_string(values[*i]) + ")");
+    throw Error(env_.Describe() + " returned a non-finite " + what + " (element " + std::to_string(*i) + " is " +
+                std::to_string(values[*i]) + ")");
   }
 }
 
 void EnvInstance::Reset(uint64_t seed, std::span<double> obs) {
-  const srl_status status = api_->reset(handle_, seed, obs.data(), &err_);
-  if (status != SRL_OK) Fail("reset", status);
+  env_.Check("reset", env_.api().reset(env_.handle(), seed, obs.data(), env_.err()));
   CheckFinite("observation", obs);
 }
 
 void EnvInstance::Step(std::span<const double> action, srl_step_result& result) {
-  const srl_status status = api_->step(handle_, action.data(), static_cast<int32_t>(action.size()), &result, &err_);
-  if (status != SRL_OK) Fail("step", status);
+  env_.Check("step",
+             env_.api().step(env_.handle(), action.data(), static_cast<int32_t>(action.size()), &result, env_.err()));
   CheckFinite("observation", std::span<const double>(result.obs, spec_.obs_dim));
   CheckFinite("reward", std::span<const double>(&result.reward, 1));
   CheckFinite("cost", std::span<const double>(&result.cost, 1));

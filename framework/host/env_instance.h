@@ -1,4 +1,4 @@
-// The host's side of one environment instance: owns the plugin's handle, checks every
+// The host's side of one environment instance: owns the plugin's object, checks every
 // status, and refuses non-finite observations, rewards, costs and metrics.
 #ifndef SRL_HOST_ENV_INSTANCE_H_
 #define SRL_HOST_ENV_INSTANCE_H_
@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "plugin_object.h"
 #include "plugin_registry.h"
 
 namespace srl::host {
@@ -16,9 +17,6 @@ class EnvInstance {
  public:
   // Creates component `ref` with a resolved configuration; throws Error on failure.
   EnvInstance(const ComponentRef& ref, const nlohmann::json& config);
-  ~EnvInstance();
-  EnvInstance(const EnvInstance&) = delete;
-  EnvInstance& operator=(const EnvInstance&) = delete;
 
   const srl_env_spec& spec() const { return spec_; }
   std::vector<std::string> metric_names() const;
@@ -28,15 +26,10 @@ class EnvInstance {
   void Step(std::span<const double> action, srl_step_result& result);
 
  private:
-  [[noreturn]] void Fail(const char* call, srl_status status) const;
   void CheckFinite(const char* what, std::span<const double> values) const;
 
-  const srl_env_api* api_;
-  std::string name_;
-  srl_env* handle_ = nullptr;
+  PluginObject<srl_env_api, srl_env> env_;
   srl_env_spec spec_{};
-  char message_[1024] = {0};
-  srl_error err_{message_, sizeof(message_)};
 };
 
 // Throws Error naming the first field of environment `name`'s spec that is out of its
