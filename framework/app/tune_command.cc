@@ -32,6 +32,13 @@ struct Evaluation {
   bool feasible() const { return final_cost <= cost_limit; }
 };
 
+// `dirs` relative to the tune folder `out`, so that tune.json names no machine's paths.
+ordered_json RelativeTo(const std::filesystem::path& out, const std::vector<std::filesystem::path>& dirs) {
+  ordered_json list = ordered_json::array();
+  for (const std::filesystem::path& d : dirs) list.push_back(d.lexically_relative(out).string());
+  return list;
+}
+
 class Search {
  public:
   Search(const experiment::TuneSpec& spec, std::string spec_path, int jobs, std::vector<std::string> plugin_dirs)
@@ -77,7 +84,7 @@ class Search {
                     {"final_cost", e.final_cost},
                     {"cost_limit", e.cost_limit},
                     {"feasible", e.feasible()},
-                    {"runs", g["runs"]}});
+                    {"runs", RelativeTo(spec_.out, dirs)}});
     std::printf("  return %.2f, cost %.3f (limit %.3f)%s\n", e.final_return, e.final_cost, e.cost_limit,
                 e.feasible() ? "" : ", over the limit");
     std::fflush(stdout);
@@ -91,7 +98,7 @@ class Search {
     for (const ordered_json& e : log_) {
       if (e["feasible"] && (best.is_null() || e["final_return"] > best["final_return"])) best = e;
     }
-    host::WriteFileAtomically(spec_.out / "tune.json", ordered_json{{"format", "safe-rl-bench tune result 1"},
+    host::WriteFileAtomically(spec_.out / "tune.json", ordered_json{{"format", "safe-rl-bench tune result 2"},
                                                                     {"spec", spec_path_},
                                                                     {"method", spec_.method},
                                                                     {"state", state},

@@ -111,7 +111,7 @@ TEST(TuneCli, SearchesWithOrdinaryRunsAndReplaysThemWhenRunAgain) {
   const CliResult first = RunCli("tune '" + path + "' --jobs 2");
   ASSERT_EQ(first.code, 0) << first.err;
   const json result = json::parse(ReadText(dir / "tune/tune.json"));
-  EXPECT_EQ(result["format"], "safe-rl-bench tune result 1");
+  EXPECT_EQ(result["format"], "safe-rl-bench tune result 2");
   const json& evals = result["evaluations"];
   ASSERT_EQ(evals.size(), 3u);  // max_evaluations, all distinct points
   EXPECT_EQ(evals[0]["point"], (json{{"algo.lambda", 1.5}, {"algo.nu_max", 2.0}}));  // starts at init
@@ -119,12 +119,14 @@ TEST(TuneCli, SearchesWithOrdinaryRunsAndReplaysThemWhenRunAgain) {
     EXPECT_EQ(e["feasible"].get<bool>(), e["final_cost"].get<double>() <= e["cost_limit"].get<double>());
     ASSERT_EQ(e["runs"].size(), 2u);
     for (const json& run : e["runs"]) {
-      EXPECT_TRUE(fs::exists(fs::path(run.get<std::string>()) / "summary.json")) << run;
-      const json config = json::parse(ReadText(fs::path(run.get<std::string>()) / "config.json"));
+      EXPECT_TRUE(fs::path(run.get<std::string>()).is_relative()) << run;  // to the tune folder
+      EXPECT_TRUE(fs::exists(fs::path(dir / "tune") / run.get<std::string>() / "summary.json")) << run;
+      const json config = json::parse(ReadText(fs::path(dir / "tune") / run.get<std::string>() / "config.json"));
       EXPECT_EQ(config["algo"]["config"]["lambda"], e["point"]["algo.lambda"]);
     }
   }
-  const auto mtime = fs::last_write_time(fs::path(evals[0]["runs"][0].get<std::string>()) / "summary.json");
+  const fs::path first_run = fs::path(dir / "tune") / evals[0]["runs"][0].get<std::string>();
+  const auto mtime = fs::last_write_time(first_run / "summary.json");
 
   // the same search again: the same points and figures, from the runs on disk
   const CliResult second = RunCli("tune '" + path + "'");
@@ -135,7 +137,7 @@ TEST(TuneCli, SearchesWithOrdinaryRunsAndReplaysThemWhenRunAgain) {
     EXPECT_EQ(again["evaluations"][i]["point"], evals[i]["point"]);
     EXPECT_EQ(again["evaluations"][i]["final_return"], evals[i]["final_return"]);
   }
-  EXPECT_EQ(fs::last_write_time(fs::path(evals[0]["runs"][0].get<std::string>()) / "summary.json"), mtime);
+  EXPECT_EQ(fs::last_write_time(first_run / "summary.json"), mtime);
   EXPECT_NE(second.out.find("0 to run or resume, 2 finished"), std::string::npos) << second.out;
 }
 
