@@ -160,6 +160,7 @@ Trainer::UpdateOutcome Trainer::Update(const BatchEstimates& e, double cost_retu
     }
   }
 
+  // the batch and the policy service, as the ABI hands them to the algorithm
   std::vector<double> lengths;
   for (const EpisodeRecord& ep : rollout_.episodes) lengths.push_back(static_cast<double>(ep.length));
   server_.Bind(PolicyBatch<NetScalar>{&rollout_.obs, &rollout_.actions, &rollout_.outputs, rollout_.log_std},
@@ -200,12 +201,14 @@ void Trainer::CheckpointIfDue() {
 }
 
 void Trainer::Iterate() {
+  // sample the batch with the current policy
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   const bool trace = TracesIteration();
   sampler_.Collect(policy_, normalizer_, trace, rollout_);
   const auto t1 = Clock::now();
 
+  // advantages and targets, J_C, the decayed learning rate; then the algorithm's update
   const BatchEstimates estimates = Estimate();
   const double cost_return = BatchCostReturn();
   const double lr_scale =
@@ -215,6 +218,7 @@ void Trainer::Iterate() {
   UpdateOutcome update = Update(estimates, cost_return, lr_scale);
   const auto t2 = Clock::now();
 
+  // the run's totals and the trace of this batch
   IterationFigures figures;
   figures.rollout_s = Seconds(t1 - t0);
   figures.update_s = Seconds(t2 - t1);
@@ -222,6 +226,7 @@ void Trainer::Iterate() {
                    figures.update_s);
   if (trace) WriteTrace();
 
+  // the progress row, then the checkpoint that covers it
   figures.episodes_ended = static_cast<int64_t>(rollout_.episodes.size());
   figures.steps = config_.steps_per_iteration;
   figures.cost_return = cost_return;
@@ -250,6 +255,7 @@ Trainer::Outcome Trainer::Run(int64_t stop_after, const std::function<void(const
       }
       return Outcome::kStopped;
     }
+    // one iteration, then the console's report with the time left
     const double before = Elapsed();
     Iterate();
     ++done;

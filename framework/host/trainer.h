@@ -72,6 +72,7 @@ class Trainer {
     Estimates reward, cost;
     std::vector<double> advantages, cost_advantages;  // standardized, as the update sees them
   };
+  // GAE of both critics on the batch, and the advantages standardized for the update.
   BatchEstimates Estimate();
   // J_C the update is given: the mean cost return of the episodes that ended in the batch;
   // without any, of the window; without a window, of the episodes the batch cut.
@@ -82,8 +83,11 @@ class Trainer {
     Critics::Losses losses;
     double kl = 0.0, entropy = 0.0;
   };
+  // The algorithm's update and the critics' fit, beside or after it (critic_schedule).
   UpdateOutcome Update(const BatchEstimates& estimates, double cost_return, double lr_scale);
+  // traces/iteration-K.json of the batch just sampled.
   void WriteTrace() const;
+  // Writes the checkpoint every checkpoint_every iterations and after the last.
   void CheckpointIfDue();
 
   std::string SaveCheckpoint();
