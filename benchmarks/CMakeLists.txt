@@ -1,6 +1,8 @@
 # Google Benchmark micro-benchmarks: networks, environments, and whole PPO, FOCOPS and CPO iterations
 # through the host pipeline and the build's plugins. Run with benchmarks/run_benchmarks.sh.
 find_package(benchmark REQUIRED)
+# the benchmarks measure pieces of the tree directly (envs/..., framework/...)
+include_directories(${PROJECT_SOURCE_DIR})
 
 add_executable(srl_benchmarks
   mlp_benchmark.cc env_benchmark.cc iteration_benchmark.cc

@@ -7,7 +7,7 @@
 
 #include "envs/classic/cartsafe.h"
 #include "envs/classic/gridnav.h"
-#include "framework/core/rng.h"
+#include "srl/sdk/rng.h"
 
 namespace {
 

@@ -9,7 +9,7 @@
 #include "framework/core/adam.h"
 #include "framework/core/aligned_vector.h"
 #include "framework/core/mlp.h"
-#include "framework/core/rng.h"
+#include "srl/sdk/rng.h"
 
 namespace {
 

@@ -13,7 +13,7 @@
 
 #include "envs/mujoco/mujoco_runtime.h"
 #include "envs/mujoco/robot.h"
-#include "framework/core/rng.h"
+#include "srl/sdk/rng.h"
 
 namespace {
 

@@ -1,18 +1,18 @@
-# The C ABI and the C++ SDK that plugin authors include.
+# The C ABI and the C++ SDK that plugin authors include: headers only, on their own include
+# path, with nothing of the host to include or link (framework/include is all a plugin sees).
 add_library(srl_sdk INTERFACE)
 add_library(srl::sdk ALIAS srl_sdk)
 target_include_directories(srl_sdk INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(srl_sdk INTERFACE nlohmann_json::nlohmann_json srl_core)
+target_link_libraries(srl_sdk INTERFACE nlohmann_json::nlohmann_json)
 
 # Core numerics: networks, optimizer, policies, normalizer, GAE, RNG.
 add_library(srl_core STATIC
-  core/adam.cc core/gae.cc core/mlp.cc core/normalizer.cc core/policy.cc core/rng.cc
+  core/adam.cc core/gae.cc core/mlp.cc core/normalizer.cc core/policy.cc
   core/statistics.cc)
 target_include_directories(srl_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(srl_core PUBLIC Eigen3::Eigen)
+target_link_libraries(srl_core PUBLIC srl_sdk Eigen3::Eigen)
 
 # Host: plugin loading, the training pipeline, run directories.
 # the host commit recorded in every run, refreshed at each build

@@ -6,6 +6,8 @@ function(srl_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE GTest::gtest_main ${ARG_LIBRARIES})
+  # a test may reach any file of the tree (envs/..., framework/...); plugins see the SDK only
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     SRL_TEST_PLUGIN_DIR="${SRL_PLUGIN_OUTPUT_DIR}"
     SRL_TEST_BAD_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/bad_plugins"

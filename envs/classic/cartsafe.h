@@ -5,7 +5,7 @@
 #include <array>
 #include <nlohmann/json.hpp>
 
-#include "framework/core/rng.h"
+#include "srl/sdk/rng.h"
 #include "srl/sdk/environment.h"
 
 namespace srl::classic {

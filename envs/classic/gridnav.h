@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-#include "framework/core/rng.h"
+#include "srl/sdk/rng.h"
 #include "srl/sdk/environment.h"
 
 namespace srl::classic {

@@ -4,7 +4,7 @@
 #include <numbers>
 #include <string>
 
-#include "framework/core/rng.h"
+#include "srl/sdk/rng.h"
 #include "mujoco_runtime.h"
 #include "srl/sdk/status.h"
 

@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "rng.h"
+#include "srl/sdk/rng.h"
 
 namespace srl {
 

@@ -9,7 +9,7 @@
 
 #include "aligned_vector.h"
 #include "mlp.h"
-#include "rng.h"
+#include "srl/sdk/rng.h"
 
 namespace srl {
 

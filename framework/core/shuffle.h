@@ -8,7 +8,7 @@
 #include <span>
 #include <utility>
 
-#include "rng.h"
+#include "srl/sdk/rng.h"
 
 namespace srl {
 

@@ -5,7 +5,7 @@
 #include <limits>
 #include <vector>
 
-#include "rng.h"
+#include "srl/sdk/rng.h"
 
 namespace srl {
 

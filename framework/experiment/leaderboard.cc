@@ -8,7 +8,7 @@
 #include <sstream>
 #include <tuple>
 
-#include "framework/core/hash.h"
+#include "srl/sdk/hash.h"
 #include "framework/core/statistics.h"
 #include "framework/host/error.h"
 #include "framework/host/machine.h"

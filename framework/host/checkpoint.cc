@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "error.h"
-#include "framework/core/hash.h"
+#include "srl/sdk/hash.h"
 #include "run_directory.h"
 
 namespace srl::host {

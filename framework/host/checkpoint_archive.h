@@ -17,7 +17,7 @@
 #include "error.h"
 #include "framework/core/adam.h"
 #include "framework/core/normalizer.h"
-#include "framework/core/rng.h"
+#include "srl/sdk/rng.h"
 #include "progress_log.h"
 #include "sampler.h"
 

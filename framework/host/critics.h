@@ -8,7 +8,7 @@
 
 #include "framework/core/adam.h"
 #include "framework/core/mlp.h"
-#include "framework/core/rng.h"
+#include "srl/sdk/rng.h"
 #include "host_config.h"
 #include "network_precision.h"
 #include "sampler.h"

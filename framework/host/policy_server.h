@@ -7,7 +7,7 @@
 
 #include "framework/core/adam.h"
 #include "framework/core/policy.h"
-#include "framework/core/rng.h"
+#include "srl/sdk/rng.h"
 #include "srl/abi/srl_algo.h"
 
 namespace srl::host {

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "framework/core/hash.h"
+#include "srl/sdk/hash.h"
 
 namespace srl::host {
 

@@ -8,7 +8,7 @@
 #include <array>
 #include <nlopt.hpp>
 
-#include "framework/core/rng.h"
+#include "srl/sdk/rng.h"
 
 #ifndef SRL_QP_ALGORITHM
 #define SRL_QP_ALGORITHM nlopt::LD_SLSQP

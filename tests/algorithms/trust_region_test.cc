@@ -4,7 +4,7 @@
 
 #include <Eigen/Dense>
 
-#include "framework/core/rng.h"
+#include "srl/sdk/rng.h"
 #include "policy_fixture.h"
 
 namespace srl::sdk {

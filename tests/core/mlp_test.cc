@@ -8,7 +8,7 @@
 #include <limits>
 #include <vector>
 
-#include "framework/core/rng.h"
+#include "srl/sdk/rng.h"
 
 namespace srl {
 namespace {

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <vector>
 
-#include "framework/core/rng.h"
+#include "srl/sdk/rng.h"
 
 namespace srl {
 namespace {

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "framework/core/mlp.h"
-#include "framework/core/rng.h"
+#include "srl/sdk/rng.h"
 
 namespace srl {
 

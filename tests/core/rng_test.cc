@@ -1,6 +1,6 @@
 // Rng: xoshiro256** reference values, reproducibility, named streams, and the
 // distributions of Uniform, Below and Normal.
-#include "framework/core/rng.h"
+#include "srl/sdk/rng.h"
 
 #include <gtest/gtest.h>
 

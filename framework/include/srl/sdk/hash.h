@@ -1,6 +1,6 @@
-// FNV-1a, a small stable 64-bit hash for stream names and checkpoint checksums.
-#ifndef SRL_CORE_HASH_H_
-#define SRL_CORE_HASH_H_
+// FNV-1a, a small stable 64-bit hash: the RNG's stream names, the host's checkpoint checksums.
+#ifndef SRL_SDK_HASH_H_
+#define SRL_SDK_HASH_H_
 
 #include <cstdint>
 #include <string_view>
@@ -20,4 +20,4 @@ inline uint64_t Fnv1a64(std::string_view bytes, uint64_t h = kFnv1a64Start) {
 
 }  // namespace srl
 
-#endif  // SRL_CORE_HASH_H_
+#endif  // SRL_SDK_HASH_H_
