@@ -1,5 +1,7 @@
 cmake_minimum_required(VERSION 3.22)
-project(safe_rl_bench VERSION 0.1.0 LANGUAGES CXX)
+# The version follows the plugin ABI's major.minor (framework/include/srl/abi/srl_plugin.h):
+# the installed package of version X.Y builds plugins for ABI X.Y.
+project(safe_rl_bench VERSION 1.2.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -38,12 +40,34 @@ find_package(NLopt REQUIRED)
 include(GNUInstallDirs)
 # every plugin library of the build lands here; the host searches it first
 set(SRL_PLUGIN_OUTPUT_DIR "${CMAKE_BINARY_DIR}/lib/plugins")
-set(SRL_INSTALL_PLUGIN_DIR "${CMAKE_INSTALL_FULL_LIBDIR}/safe-rl-bench/plugins")
+# an installed binary finds the installed plugins relative to itself, so the prefix can move
+set(SRL_INSTALL_PLUGIN_SUBDIR "${CMAKE_INSTALL_LIBDIR}/safe-rl-bench/plugins")
+file(RELATIVE_PATH SRL_PLUGIN_DIR_FROM_BINARY "/prefix/${CMAKE_INSTALL_BINDIR}" "/prefix/${SRL_INSTALL_PLUGIN_SUBDIR}")
+set(SRL_SDK_TARGET srl::sdk)
 include(cmake/SrlPlugin.cmake)
 
 add_subdirectory(framework)
 add_subdirectory(envs)
 add_subdirectory(plugins)
+
+# The installed package: find_package(SafeRLBench), pkg-config's safe-rl-bench, the man page
+# and bash completion.
+include(CMakePackageConfigHelpers)
+set(SRL_CMAKE_PACKAGE_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/SafeRLBench")
+install(TARGETS srl_sdk EXPORT SafeRLBenchTargets)
+install(EXPORT SafeRLBenchTargets NAMESPACE SafeRLBench:: DESTINATION "${SRL_CMAKE_PACKAGE_DIR}")
+configure_package_config_file(cmake/SafeRLBenchConfig.cmake.in "${CMAKE_BINARY_DIR}/SafeRLBenchConfig.cmake"
+  INSTALL_DESTINATION "${SRL_CMAKE_PACKAGE_DIR}" PATH_VARS SRL_INSTALL_PLUGIN_SUBDIR)
+write_basic_package_version_file("${CMAKE_BINARY_DIR}/SafeRLBenchConfigVersion.cmake"
+  COMPATIBILITY SameMajorVersion ARCH_INDEPENDENT)
+install(FILES "${CMAKE_BINARY_DIR}/SafeRLBenchConfig.cmake" "${CMAKE_BINARY_DIR}/SafeRLBenchConfigVersion.cmake"
+  cmake/SrlPlugin.cmake DESTINATION "${SRL_CMAKE_PACKAGE_DIR}")
+file(RELATIVE_PATH SRL_PREFIX_FROM_PKGCONFIG "/prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/prefix")
+configure_file(cmake/safe-rl-bench.pc.in "${CMAKE_BINARY_DIR}/safe-rl-bench.pc" @ONLY)
+install(FILES "${CMAKE_BINARY_DIR}/safe-rl-bench.pc" DESTINATION "${CMAKE_INSTALL_LIBDIR}/pkgconfig")
+install(FILES docs/safe-rl-bench.1 DESTINATION "${CMAKE_INSTALL_MANDIR}/man1")
+install(FILES scripts/completion/safe-rl-bench.bash DESTINATION "${CMAKE_INSTALL_DATADIR}/bash-completion/completions"
+  RENAME safe-rl-bench)
 
 if(SRL_BUILD_TESTS)
   enable_testing()

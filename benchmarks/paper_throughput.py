@@ -42,7 +42,7 @@ def main():
         sys.exit("error: --steps must be positive")
     with open(args.leaderboard) as f:
         board = json.load(f)
-    if board.get("format") not in ("safe-rl-bench leaderboard 1", "safe-rl-bench leaderboard 2"):
+    if board.get("format") not in tuple(f"safe-rl-bench leaderboard {v}" for v in (1, 2, 3)):
         sys.exit(f"error: {args.leaderboard} is not a safe-rl-bench leaderboard")
     _, physics = built_tools(args.build)
     floors = {}

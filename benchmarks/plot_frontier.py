@@ -33,7 +33,7 @@ sys.dont_write_bytecode = True  # no __pycache__ next to the scripts
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import plot_common as pc  # noqa: E402
 
-FORMATS = ("safe-rl-bench leaderboard 1", "safe-rl-bench leaderboard 2")  # 2 adds comparisons
+FORMATS = tuple(f"safe-rl-bench leaderboard {v}" for v in (1, 2, 3))  # 2 adds comparisons, 3 libraries
 X_METRICS = {
     "violation_rate": "violation rate: fraction of iterations whose cost return J_C > b",
     "cumulative_violation": "cumulative violation: Σ over iterations of max(0, J_C − b), J_C the cost return",

@@ -2,6 +2,8 @@
 # path, with nothing of the host to include or link (framework/include is all a plugin sees).
 add_library(srl_sdk INTERFACE)
 add_library(srl::sdk ALIAS srl_sdk)
+set_target_properties(srl_sdk PROPERTIES EXPORT_NAME sdk)
+target_compile_features(srl_sdk INTERFACE cxx_std_20)
 target_include_directories(srl_sdk INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -38,8 +40,9 @@ add_dependencies(srl_host srl_commit_header)
 target_link_libraries(srl_host PUBLIC srl_core nlohmann_json::nlohmann_json Boost::headers
   Threads::Threads ${CMAKE_DL_LIBS})
 target_compile_definitions(srl_host PUBLIC BOOST_DLL_USE_STD_FS
-  PRIVATE SRL_BUILD_PLUGIN_DIR="${SRL_PLUGIN_OUTPUT_DIR}"
-          SRL_INSTALL_PLUGIN_DIR="${SRL_INSTALL_PLUGIN_DIR}")
+  PRIVATE SRL_BUILD_DIR="${CMAKE_BINARY_DIR}"
+          SRL_BUILD_PLUGIN_DIR="${SRL_PLUGIN_OUTPUT_DIR}"
+          SRL_PLUGIN_DIR_FROM_BINARY="${SRL_PLUGIN_DIR_FROM_BINARY}")
 
 # Experiments: many runs (grid and tune specs, the leaderboard over run directories).
 add_library(srl_experiment STATIC experiment/grid_spec.cc experiment/leaderboard.cc experiment/tune_spec.cc)
@@ -50,5 +53,8 @@ target_link_libraries(srl_experiment PUBLIC srl_host)
 add_executable(safe-rl-bench app/main.cc app/cli.cc app/grid_command.cc app/progress_display.cc
   app/training_processes.cc app/tune_command.cc)
 target_link_libraries(safe-rl-bench PRIVATE srl_experiment CLI11::CLI11 NLopt::nlopt)
+target_include_directories(safe-rl-bench PRIVATE ${CMAKE_BINARY_DIR}/generated)
+add_dependencies(safe-rl-bench srl_commit_header)
+target_compile_definitions(safe-rl-bench PRIVATE SRL_VERSION="${PROJECT_VERSION}")
 install(TARGETS safe-rl-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/srl DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

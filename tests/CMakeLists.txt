@@ -21,3 +21,8 @@ add_subdirectory(envs)
 add_subdirectory(plugins)
 add_subdirectory(host)
 add_subdirectory(algorithms)
+
+# The installed package and the out-of-tree examples (tests/install/install_test.sh).
+add_test(NAME Install.ExamplesBuildAndTrainAgainstAMovedInstall
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/install/install_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(Install.ExamplesBuildAndTrainAgainstAMovedInstall PROPERTIES TIMEOUT 600)

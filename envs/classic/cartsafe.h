@@ -5,8 +5,8 @@
 #include <array>
 #include <nlohmann/json.hpp>
 
-#include "srl/sdk/rng.h"
 #include "srl/sdk/environment.h"
+#include "srl/sdk/rng.h"
 
 namespace srl::classic {
 

@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-#include "srl/sdk/rng.h"
 #include "srl/sdk/environment.h"
+#include "srl/sdk/rng.h"
 
 namespace srl::classic {
 

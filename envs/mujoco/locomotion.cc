@@ -4,8 +4,8 @@
 #include <numbers>
 #include <string>
 
-#include "srl/sdk/rng.h"
 #include "mujoco_runtime.h"
+#include "srl/sdk/rng.h"
 #include "srl/sdk/status.h"
 
 namespace srl::mujoco {

@@ -27,6 +27,8 @@
 #include "training_processes.h"
 #include "tune_command.h"
 
+#include "srl_commit.h"
+
 namespace srl::app {
 namespace {
 
@@ -137,8 +139,10 @@ int Train(const TrainArgs& a, const std::vector<std::string>& plugin_dirs, const
   } else {
     if (a.algo.empty() || a.env.empty()) throw Error("train needs --algo and --env (or --resume DIR)");
     const host::RunSetup setup = host::ResolveRunSetup(registry, a.algo, a.env, UserConfig(a));
-    paths.root = a.out.empty() ? host::DefaultRunDirectory("runs", a.env, a.algo, setup.host.at("seed").get<uint64_t>())
-                               : std::filesystem::path(a.out);
+    paths.root = a.out.empty()
+                     ? host::DefaultRunDirectory("runs", setup.env.component->name, setup.algo.component->name,
+                                                 setup.host.at("seed").get<uint64_t>())
+                     : std::filesystem::path(a.out);
     host::CheckCreatable(paths.root);
     trainer = std::make_unique<host::Trainer>(setup, paths);
     trainer->Start();
@@ -196,8 +200,9 @@ int List(const host::PluginRegistry& registry) {
                 p.info->name, p.info->version, p.info->abi_major, p.info->abi_minor, p.path.string().c_str());
     for (uint32_t i = 0; i < p.info->num_components; ++i) {
       const srl_component& c = p.info->components[i];
-      std::printf("    %-16s %s%s\n", c.name, c.description ? c.description : "",
-                  p.shadowed[i] ? "  [shadowed: provided by an earlier plugin]" : "");
+      const std::string shared =
+          p.shared[i] ? "  [also in another plugin: name it " + std::string(p.info->name) + ":" + c.name + "]" : "";
+      std::printf("    %-16s %s%s\n", c.name, c.description ? c.description : "", shared.c_str());
     }
   }
   for (const std::string& problem : registry.problems()) std::fprintf(stderr, "warning: %s\n", problem.c_str());
@@ -224,22 +229,8 @@ int Describe(const std::string& name, bool as_json, const host::PluginRegistry& 
     schema = host::HostSchema();
     title = "host pipeline settings (plain keys: --set key=value)";
   } else {
-    host::ComponentRef ref;
-    std::string scope;
-    std::vector<std::string> names;
-    for (const host::LoadedPlugin& p : registry.plugins()) {
-      for (uint32_t i = 0; i < p.info->num_components; ++i) {
-        if (name != p.info->components[i].name) {
-          names.push_back(p.info->components[i].name);
-          continue;
-        }
-        ref = host::ComponentRef{&p, &p.info->components[i]};
-        scope = p.info->kind == SRL_KIND_ALGORITHM ? "algo" : "env";
-      }
-    }
-    if (ref.component == nullptr) {
-      throw Error("unknown algorithm or environment '" + name + "'" + host::SuggestName(name, names));
-    }
+    const host::ComponentRef ref = registry.FindAnyKind(name);
+    const std::string scope = ref.plugin->info->kind == SRL_KIND_ALGORITHM ? "algo" : "env";
     schema = host::ParseSchema(ref.component->config_schema, name);
     title = std::string(scope == "algo" ? "algorithm" : "environment") + " '" + name + "' from " +
             ref.plugin->info->name + " " + ref.plugin->info->version + " (" + ref.plugin->path.string() +
@@ -254,6 +245,12 @@ int Describe(const std::string& name, bool as_json, const host::PluginRegistry& 
   std::printf("  %-22s %-13s %-12s %-16s %s\n", "key", "type", "default", "range", "doc");
   PrintSchema(schema);
   return 0;
+}
+
+// "safe-rl-bench 1.2.0 (plugin ABI 1.2, commit 0123456789ab)".
+std::string VersionText() {
+  return std::string("safe-rl-bench ") + SRL_VERSION + " (plugin ABI " + std::to_string(SRL_ABI_VERSION_MAJOR) + "." +
+         std::to_string(SRL_ABI_VERSION_MINOR) + ", commit " + SRL_HOST_COMMIT + ")";
 }
 
 constexpr const char* kCommands[] = {"train", "list", "describe", "grid", "leaderboard", "tune"};
@@ -383,6 +380,10 @@ int RunCommand(const CLI::App& app, const Arguments& a) {
   if (app.got_subcommand("leaderboard")) {
     return Leaderboard(a.leaderboard.roots, a.leaderboard.out, a.leaderboard.format, a.leaderboard.options);
   }
+  for (const std::string& dir : a.plugin_dirs) {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec)) throw Error("--plugin-dir '" + dir + "' is not a folder");
+  }
   host::PluginRegistry registry;
   registry.LoadDirectories(
       host::PluginRegistry::SearchPath(std::vector<std::filesystem::path>(a.plugin_dirs.begin(), a.plugin_dirs.end())));
@@ -401,6 +402,7 @@ int RunCli(int argc, char** argv) {
   app.fallthrough();
   Arguments a;
   app.add_option("--plugin-dir", a.plugin_dirs, "extra folder to search for plugins (repeatable)");
+  app.set_version_flag("--version", VersionText());
   AddTrainCommand(app, a.train);
   AddPluginCommands(app, a.describe);
   AddExperimentCommands(app, a.grid, a.leaderboard, a.tune);

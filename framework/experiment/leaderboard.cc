@@ -8,12 +8,12 @@
 #include <sstream>
 #include <tuple>
 
-#include "srl/sdk/hash.h"
 #include "framework/core/statistics.h"
 #include "framework/host/error.h"
 #include "framework/host/machine.h"
 #include "framework/host/run_directory.h"
 #include "framework/host/run_files.h"
+#include "srl/sdk/hash.h"
 #include "srl_commit.h"
 
 namespace srl::experiment {
@@ -25,7 +25,7 @@ namespace {
 using nlohmann::json;
 using nlohmann::ordered_json;
 
-constexpr const char* kFormat = "safe-rl-bench leaderboard 2";
+constexpr const char* kFormat = "safe-rl-bench leaderboard 3";
 // host keys that do not change what a run computes
 const std::set<std::string> kNeutralHostKeys{"seed", "threads", "trace_iterations", "checkpoint_every"};
 
@@ -256,7 +256,7 @@ ordered_json GroupDocument(const std::vector<const RunRecord*>& members, const s
                            const LeaderboardOptions& options) {
   const RunRecord& first = *members.front();
   std::vector<double> ret, cost, violation, rate, cost_rate, wall, fps, samples;
-  std::set<std::string> commits, algo_versions, env_versions;
+  std::set<std::string> commits, algo_versions, env_versions, algo_libraries, env_libraries;
   ordered_json machines = json::array(), seeds = json::array(), run_dirs = json::array();
   int within = 0;
   for (const RunRecord* r : members) {
@@ -272,6 +272,8 @@ ordered_json GroupDocument(const std::vector<const RunRecord*>& members, const s
     commits.insert(r->config.host_commit);
     algo_versions.insert(r->config.algo.plugin_version);
     env_versions.insert(r->config.env.plugin_version);
+    algo_libraries.insert(r->config.algo.library);
+    env_libraries.insert(r->config.env.library);
     const ordered_json machine = r->config.machine;
     if (std::find(machines.begin(), machines.end(), machine) == machines.end()) machines.push_back(machine);
     seeds.push_back(r->seed);
@@ -301,6 +303,8 @@ ordered_json GroupDocument(const std::vector<const RunRecord*>& members, const s
        {{"host_commits", commits},
         {"algo_plugin_versions", algo_versions},
         {"env_plugin_versions", env_versions},
+        {"algo_libraries", algo_libraries},
+        {"env_libraries", env_libraries},
         {"machines", machines}}},
       {"runs", run_dirs},
   };

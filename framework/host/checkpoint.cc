@@ -9,8 +9,8 @@
 #include <sstream>
 
 #include "error.h"
-#include "srl/sdk/hash.h"
 #include "run_directory.h"
+#include "srl/sdk/hash.h"
 
 namespace srl::host {
 namespace {

@@ -17,9 +17,9 @@
 #include "error.h"
 #include "framework/core/adam.h"
 #include "framework/core/normalizer.h"
-#include "srl/sdk/rng.h"
 #include "progress_log.h"
 #include "sampler.h"
+#include "srl/sdk/rng.h"
 
 namespace srl::host {
 

@@ -8,10 +8,10 @@
 
 #include "framework/core/adam.h"
 #include "framework/core/mlp.h"
-#include "srl/sdk/rng.h"
 #include "host_config.h"
 #include "network_precision.h"
 #include "sampler.h"
+#include "srl/sdk/rng.h"
 
 namespace srl::host {
 

@@ -14,11 +14,14 @@
 #include "plain_name.h"
 #include "suggest.h"
 
+#ifndef SRL_BUILD_DIR
+#define SRL_BUILD_DIR ""
+#endif
 #ifndef SRL_BUILD_PLUGIN_DIR
 #define SRL_BUILD_PLUGIN_DIR ""
 #endif
-#ifndef SRL_INSTALL_PLUGIN_DIR
-#define SRL_INSTALL_PLUGIN_DIR ""
+#ifndef SRL_PLUGIN_DIR_FROM_BINARY
+#define SRL_PLUGIN_DIR_FROM_BINARY "../lib/safe-rl-bench/plugins"
 #endif
 
 namespace srl::host {
@@ -129,21 +132,22 @@ const LoadedPlugin& PluginRegistry::Load(const std::filesystem::path& path) {
                   "'");
     }
   }
-  std::vector<bool> shadowed(info->num_components, false);
+  std::vector<bool> shared(info->num_components, false);
   for (uint32_t i = 0; i < info->num_components; ++i) {
-    for (const LoadedPlugin& p : plugins_) {
+    for (LoadedPlugin& p : plugins_) {
       if (p.info->kind != info->kind) continue;
       for (uint32_t j = 0; j < p.info->num_components; ++j) {
-        if (!shadowed[i] && std::string(info->components[i].name) == p.info->components[j].name) {
-          shadowed[i] = true;
-          problems_.push_back("'" + file + "': its component '" + info->components[i].name +
-                              "' is shadowed by the one in '" + p.path.string() + "', found first");
-        }
+        if (std::string_view(info->components[i].name) != p.info->components[j].name) continue;
+        shared[i] = true;
+        p.shared[j] = true;
+        problems_.push_back("'" + file + "': its " + KindName(info->kind) + " '" + info->components[i].name +
+                            "' is also in '" + p.path.string() + "'; name one as " + info->name + ":" +
+                            info->components[i].name + " or " + p.info->name + ":" + info->components[i].name);
       }
     }
   }
   KeptLibraries().push_back(std::move(library));
-  plugins_.push_back(LoadedPlugin{path, info, std::move(shadowed)});
+  plugins_.push_back(LoadedPlugin{path, info, std::move(shared)});
   return plugins_.back();
 }
 
@@ -171,18 +175,36 @@ void PluginRegistry::LoadDirectories(const std::vector<std::filesystem::path>& d
   }
 }
 
-ComponentRef PluginRegistry::Find(srl_plugin_kind kind, const std::string& name) const {
+ComponentRef PluginRegistry::Find(srl_plugin_kind kind, const std::string& name) const { return Lookup(&kind, name); }
+
+ComponentRef PluginRegistry::FindAnyKind(const std::string& name) const { return Lookup(nullptr, name); }
+
+ComponentRef PluginRegistry::Lookup(const srl_plugin_kind* kind, const std::string& name) const {
+  const std::string what = kind == nullptr ? "algorithm or environment" : KindName(*kind);
+  const size_t colon = name.find(':');
+  const std::string plugin = colon == std::string::npos ? "" : name.substr(0, colon);
+  const std::string component = colon == std::string::npos ? name : name.substr(colon + 1);
+  std::vector<ComponentRef> found;
   std::vector<std::string> names;
   for (const LoadedPlugin& p : plugins_) {
-    if (p.info->kind != kind) continue;
+    if (kind != nullptr && p.info->kind != *kind) continue;
     for (uint32_t i = 0; i < p.info->num_components; ++i) {
-      if (p.shadowed[i]) continue;
-      if (name == p.info->components[i].name) return ComponentRef{&p, &p.info->components[i]};
-      names.push_back(p.info->components[i].name);
+      const ComponentRef ref{&p, &p.info->components[i]};
+      names.push_back(p.shared[i] ? ref.QualifiedName() : ref.component->name);
+      if (component == ref.component->name && (plugin.empty() || plugin == p.info->name)) found.push_back(ref);
     }
   }
-  std::string message = std::string("unknown ") + KindName(kind) + " '" + name + "'" + SuggestName(name, names);
-  if (names.empty()) message += "; no " + std::string(KindName(kind)) + " plugins were found";
+  if (found.size() == 1) return found.front();
+  if (found.size() > 1) {
+    std::string plugins;
+    for (const ComponentRef& ref : found) {
+      plugins += (plugins.empty() ? "" : ", ") + ref.QualifiedName() + " (" + ref.plugin->path.string() + ")";
+    }
+    throw Error(what + " '" + name + "' is provided by " + std::to_string(found.size()) + " plugins: " + plugins +
+                "; name the one to use");
+  }
+  std::string message = "unknown " + what + " '" + name + "'" + SuggestName(name, names);
+  if (names.empty()) message += "; no " + what + " plugins were found";
   if (!problems_.empty()) {
     message += "; " + std::to_string(problems_.size()) + " plugin librar" +
                (problems_.size() == 1 ? "y was" : "ies were") + " refused (see `safe-rl-bench list`)";
@@ -201,9 +223,15 @@ std::vector<std::filesystem::path> PluginRegistry::SearchPath(const std::vector<
       start = end + 1;
     }
   }
-  for (const char* builtin : {SRL_BUILD_PLUGIN_DIR, SRL_INSTALL_PLUGIN_DIR}) {
-    if (*builtin != '\0') dirs.emplace_back(builtin);
-  }
+  std::error_code ec;
+  const std::filesystem::path binary = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return dirs;
+  // an installed binary: PREFIX/bin/safe-rl-bench finds PREFIX/lib/safe-rl-bench/plugins
+  dirs.push_back((binary.parent_path() / SRL_PLUGIN_DIR_FROM_BINARY).lexically_normal());
+  // a binary of the build tree (the host, a test): the build's plugin folder
+  const std::filesystem::path build = std::filesystem::path(SRL_BUILD_DIR).lexically_normal();
+  const auto [end, unused] = std::mismatch(build.begin(), build.end(), binary.begin(), binary.end());
+  if (!build.empty() && end == build.end()) dirs.emplace_back(SRL_BUILD_PLUGIN_DIR);
   return dirs;
 }
 

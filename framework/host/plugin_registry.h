@@ -17,14 +17,17 @@ namespace srl::host {
 struct LoadedPlugin {
   std::filesystem::path path;
   const srl_plugin_info* info = nullptr;
-  // per component: an earlier library provides one of the same kind and name, which wins
-  std::vector<bool> shadowed;
+  // per component: another library provides one of the same kind and name, so it is found
+  // only by its qualified name PLUGIN:COMPONENT
+  std::vector<bool> shared;
 };
 
 // A component (environment or algorithm) and the plugin that provides it.
 struct ComponentRef {
   const LoadedPlugin* plugin = nullptr;
   const srl_component* component = nullptr;
+  // "PLUGIN:COMPONENT", the name that finds this component whatever else is loaded
+  std::string QualifiedName() const { return std::string(plugin->info->name) + ":" + component->name; }
   const srl_env_api* env_api() const { return static_cast<const srl_env_api*>(plugin->info->api); }
   const srl_algo_api* algo_api() const { return static_cast<const srl_algo_api*>(plugin->info->api); }
 };
@@ -32,26 +35,35 @@ struct ComponentRef {
 class PluginRegistry {
  public:
   // Loads (binding every symbol at once) and checks one library; throws Error naming the
-  // file and the problem. A component named like one already loaded is kept but shadowed
-  // (recorded in problems()); the library's other components stay usable.
+  // file and the problem. A component named like one already loaded is kept, and both are
+  // marked shared (recorded in problems()): neither is found by its bare name any more.
   const LoadedPlugin& Load(const std::filesystem::path& path);
 
   // Loads every plugin library (*.so, *.dylib, *.dll) in `dirs`, in order; libraries that
   // fail to load are recorded in problems() rather than thrown. Missing dirs are skipped.
   void LoadDirectories(const std::vector<std::filesystem::path>& dirs);
 
-  // The component called `name` of the given kind; throws Error with suggestions.
+  // The component called `name` of the given kind: a bare component name ("ppo") or one
+  // qualified by its plugin's name ("ppo:ppo"), which a component that several plugins
+  // provide needs. Throws Error with suggestions, or naming the plugins of a shared name.
   ComponentRef Find(srl_plugin_kind kind, const std::string& name) const;
+  // As Find, among the components of both kinds (`describe` takes either).
+  ComponentRef FindAnyKind(const std::string& name) const;
 
   const std::vector<LoadedPlugin>& plugins() const { return plugins_; }
   // "path: message" for each library in the searched folders that was refused.
   const std::vector<std::string>& problems() const { return problems_; }
 
   // The default search path: `extra` (from --plugin-dir), then SRL_PLUGIN_PATH
-  // (colon-separated), then the build's and the install's plugin folders.
+  // (colon-separated), then the installed plugins beside the running binary
+  // (<binary's folder>/../lib/safe-rl-bench/plugins), then, for a binary inside the build
+  // tree, the build's plugin folder.
   static std::vector<std::filesystem::path> SearchPath(const std::vector<std::filesystem::path>& extra);
 
  private:
+  // Find among the components of `*kind`, or of both kinds when `kind` is null.
+  ComponentRef Lookup(const srl_plugin_kind* kind, const std::string& name) const;
+
   std::vector<LoadedPlugin> plugins_;
   std::vector<std::string> problems_;
 };

@@ -7,8 +7,8 @@
 
 #include "framework/core/adam.h"
 #include "framework/core/policy.h"
-#include "srl/sdk/rng.h"
 #include "srl/abi/srl_algo.h"
+#include "srl/sdk/rng.h"
 
 namespace srl::host {
 

@@ -44,7 +44,10 @@ RunSetup ResolveRecordedRunSetup(const PluginRegistry& registry, const RunConfig
   if (!user.contains("critic_schedule")) user["critic_schedule"] = "fixed";
   user["algo"] = recorded.algo.config;
   user["env"] = recorded.env.config;
-  RunSetup setup = ResolveRunSetup(registry, recorded.algo.name, recorded.env.name, user);
+  // by the recorded plugins' names, so that another plugin providing a component of the same
+  // name cannot take the run over
+  const auto qualified = [](const RunComponent& c) { return c.plugin.empty() ? c.name : c.plugin + ":" + c.name; };
+  RunSetup setup = ResolveRunSetup(registry, qualified(recorded.algo), qualified(recorded.env), user);
   const auto check_version = [](const ComponentRef& ref, const RunComponent& component, const char* what) {
     if (component.plugin_version != ref.plugin->info->version) {
       throw Error(std::string(what) + " '" + ref.component->name + "' is version " + ref.plugin->info->version +

@@ -4,8 +4,8 @@
 
 #include <Eigen/Dense>
 
-#include "srl/sdk/rng.h"
 #include "policy_fixture.h"
+#include "srl/sdk/rng.h"
 
 namespace srl::sdk {
 namespace {

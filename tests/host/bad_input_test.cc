@@ -156,6 +156,7 @@ TEST(BadInput, EveryOneIsRefusedWithAMessageNamingTheProblem) {
   for (const BadInput& input : inputs) {
     const fs::path out = tmp / ("out-" + std::to_string(input.line));
     std::string args = Replace(input.args, "{bad}", std::string("--plugin-dir '") + SRL_TEST_BAD_PLUGIN_DIR + "'");
+    args = Replace(args, "{odd}", std::string("--plugin-dir '") + SRL_TEST_ODD_PLUGIN_DIR + "'");
     args = Replace(Replace(args, "{out}", "'" + out.string() + "'"), "{tmp}", tmp.string());
     args = Replace(Replace(args, "{finished}", (tmp / "finished").string()), "{stopped}", (tmp / "stopped").string());
     SCOPED_TRACE("bad_inputs.txt:" + std::to_string(input.line) + ": " + args);

@@ -342,4 +342,24 @@ TEST(Cli, PluginPathFromEnvironmentVariable) {
 }
 
 }  // namespace
+// A component two plugins provide is trained by its qualified name PLUGIN:COMPONENT, the
+// run records which plugin and library it came from, and a resume takes the same one while
+// the other is still on the search path.
+TEST(Cli, AComponentTwoPluginsProvideIsNamedByItsPlugin) {
+  TempDir dir;
+  const std::string odd = std::string("--plugin-dir '") + SRL_TEST_ODD_PLUGIN_DIR + "' ";
+  const std::string run = dir / "run";
+  const CliResult first =
+      RunCli(odd + "train --algo ppo:ppo --env cartsafe" + kSmall + "--out '" + run + "' --stop-after 1");
+  ASSERT_EQ(first.code, 0) << first.err;
+  const std::string config = ReadText(fs::path(run) / "config.json");
+  EXPECT_NE(config.find("\"plugin\": \"ppo\""), std::string::npos) << config;
+  EXPECT_NE(config.find("\"library\": \"srl_ppo.so\""), std::string::npos) << config;
+  const CliResult resumed = RunCli(odd + "train --resume '" + run + "'");
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_TRUE(fs::exists(fs::path(run) / "summary.json"));
+  const CliResult listed = RunCli(odd + "list");
+  EXPECT_NE(listed.out.find("[also in another plugin: name it shadowing:ppo]"), std::string::npos) << listed.out;
+}
+
 }  // namespace srl::testing

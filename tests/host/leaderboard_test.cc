@@ -362,7 +362,7 @@ TEST_F(LeaderboardTest, FindsNestedRunsButNotInsideThem) {
 TEST_F(LeaderboardTest, AggregatesSeedsOfAGroupByHand) {
   const Fixture f = WriteFixture(root_);
   const json board = BuildLeaderboard(FindRunDirectories({root_}), WindowTwo());
-  EXPECT_EQ(board["format"], "safe-rl-bench leaderboard 2");
+  EXPECT_EQ(board["format"], "safe-rl-bench leaderboard 3");
   EXPECT_EQ(board["reference"], nullptr);
   EXPECT_TRUE(board["comparisons"].empty());
   EXPECT_EQ(board["window"], 2);
@@ -415,6 +415,8 @@ TEST_F(LeaderboardTest, AggregatesSeedsOfAGroupByHand) {
   EXPECT_EQ(p["host_commits"], json({"aaa111", "bbb222"}));
   EXPECT_EQ(p["algo_plugin_versions"], json({"1.0.0", "1.1.0"}));
   EXPECT_EQ(p["env_plugin_versions"], json({"2.0.0"}));
+  EXPECT_EQ(p["algo_libraries"], json({"srl_ppo_lagrangian.so"}));
+  EXPECT_EQ(p["env_libraries"], json({"srl_classic.so"}));
   EXPECT_EQ(p["machines"], json({MachineNamed("Test CPU A"), nullptr, MachineNamed("Test CPU B")}));
 
   ASSERT_TRUE(g["config_hash"].is_string());

@@ -191,7 +191,8 @@ TEST(PluginRegistry, DirectoryScanRecordsRefusalsAndKeepsGoodPlugins) {
 
 // Discovery survives odd files: a symlink loop and a text file named .so in a plugin folder,
 // a library with an unresolved symbol (refused at load, with the loader's reason), and a
-// component named like a loaded one (only that component is shadowed).
+// component named like a loaded one (that name is found only qualified by its plugin; the
+// library's other component by its bare name).
 TEST(PluginRegistry, OddFilesInAPluginFolderAreRefusedOneByOne) {
   const fs::path odd = SRL_TEST_ODD_PLUGIN_DIR;
   const std::string unresolved = LoadError(odd / "test_unresolved.so");
@@ -207,14 +208,23 @@ TEST(PluginRegistry, OddFilesInAPluginFolderAreRefusedOneByOne) {
 
   PluginRegistry registry;
   EXPECT_NO_THROW(registry.LoadDirectories({kPlugins, folder, odd}));
-  EXPECT_NO_THROW(registry.Find(SRL_KIND_ALGORITHM, "ppo"));
-  EXPECT_STREQ(registry.Find(SRL_KIND_ALGORITHM, "ppo").plugin->info->name, "ppo");  // the first found
+  try {
+    registry.Find(SRL_KIND_ALGORITHM, "ppo");
+    ADD_FAILURE() << "a component two plugins provide was found by its bare name";
+  } catch (const Error& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("algorithm 'ppo' is provided by 2 plugins: ppo:ppo ("), std::string::npos) << message;
+    EXPECT_NE(message.find("shadowing:ppo ("), std::string::npos) << message;
+  }
+  EXPECT_STREQ(registry.Find(SRL_KIND_ALGORITHM, "ppo:ppo").plugin->info->name, "ppo");
+  EXPECT_STREQ(registry.Find(SRL_KIND_ALGORITHM, "shadowing:ppo").plugin->info->name, "shadowing");
   EXPECT_STREQ(registry.Find(SRL_KIND_ALGORITHM, "shadowing_algo").plugin->info->name, "shadowing");
+  EXPECT_THROW(registry.Find(SRL_KIND_ALGORITHM, "focops:ppo"), Error);  // focops has no ppo
   std::string problems;
   for (const std::string& p : registry.problems()) problems += p + "\n";
   EXPECT_NE(problems.find("notes.so"), std::string::npos) << problems;
   EXPECT_NE(problems.find("test_unresolved.so"), std::string::npos) << problems;
-  EXPECT_NE(problems.find("its component 'ppo' is shadowed"), std::string::npos) << problems;
+  EXPECT_NE(problems.find("its algorithm 'ppo' is also in"), std::string::npos) << problems;
   EXPECT_EQ(problems.find("loop.so"), std::string::npos) << "a symlink loop is no library: " << problems;
   fs::remove_all(folder);
 }

@@ -1,5 +1,5 @@
 // An algorithm plugin with two components, one named like a bundled algorithm (`ppo`): a
-// clash must shadow that one component, not remove the library's other one.
+// clash must make that one name ambiguous, not remove the library's other component.
 #include <cstring>
 
 #include "srl/abi/srl_algo.h"
