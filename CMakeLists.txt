@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.22)
 # The version follows the plugin ABI's major.minor (framework/include/srl/abi/srl_plugin.h):
 # the installed package of version X.Y builds plugins for ABI X.Y.
-project(safe_rl_bench VERSION 1.2.0 LANGUAGES CXX)
+project(safe_rl_bench VERSION 1.3.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -65,7 +65,8 @@ install(FILES "${CMAKE_BINARY_DIR}/SafeRLBenchConfig.cmake" "${CMAKE_BINARY_DIR}
 file(RELATIVE_PATH SRL_PREFIX_FROM_PKGCONFIG "/prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/prefix")
 configure_file(cmake/safe-rl-bench.pc.in "${CMAKE_BINARY_DIR}/safe-rl-bench.pc" @ONLY)
 install(FILES "${CMAKE_BINARY_DIR}/safe-rl-bench.pc" DESTINATION "${CMAKE_INSTALL_LIBDIR}/pkgconfig")
-install(FILES docs/safe-rl-bench.1 DESTINATION "${CMAKE_INSTALL_MANDIR}/man1")
+configure_file(docs/safe-rl-bench.1.in "${CMAKE_BINARY_DIR}/safe-rl-bench.1" @ONLY)
+install(FILES "${CMAKE_BINARY_DIR}/safe-rl-bench.1" DESTINATION "${CMAKE_INSTALL_MANDIR}/man1")
 install(FILES scripts/completion/safe-rl-bench.bash DESTINATION "${CMAKE_INSTALL_DATADIR}/bash-completion/completions"
   RENAME safe-rl-bench)
 

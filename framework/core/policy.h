@@ -48,6 +48,10 @@ class Policy {
   // Current log-std (Gaussian); empty for Categorical.
   Vector log_std() const;
 
+  // The distribution at the current theta on the columns of `obs` (obs_dim x B): the
+  // network's outputs and the log-std, as Evaluate takes them for the policy it compares to.
+  Snapshot Distribution(const Eigen::Ref<const Matrix>& obs) { return {CachedForward(obs), log_std()}; }
+
   // Per column: log pi(a|s), KL(pi_theta || old), entropy. Null outputs are skipped.
   void Evaluate(const Eigen::Ref<const Matrix>& obs, const Eigen::Ref<const Matrix>& actions,
                 const Eigen::Ref<const Matrix>& old_outputs, const Vector& old_log_std, T* logp, T* kl, T* entropy);

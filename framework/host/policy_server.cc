@@ -42,8 +42,8 @@ void PolicyServer<T>::Bind(const PolicyBatch<T>& batch, double learning_rate) {
 template <typename T>
 srl_policy_service PolicyServer<T>::service() {
   return srl_policy_service{
-      sizeof(srl_policy_service), this,           &NumParams,  &GetParams, &SetParams, &Evaluate, &Backward,
-      &FisherVectorProduct,       &OptimizerStep, &Permutation};
+      sizeof(srl_policy_service), this,           &NumParams,   &GetParams, &SetParams, &Evaluate, &Backward,
+      &FisherVectorProduct,       &OptimizerStep, &Permutation, &KlTo};
 }
 
 template <typename T>
@@ -154,6 +154,34 @@ srl_status PolicyServer<T>::Permutation(void* ctx, int64_t* out, int64_t count, 
     if (count < 0) throw sdk::Error(SRL_ERR_INVALID_ARGUMENT, "negative permutation size");
     std::iota(out, out + count, int64_t{0});
     Shuffle(std::span<int64_t>(out, static_cast<size_t>(count)), Self<T>(ctx).rng_);  // the algorithm stream
+  });
+}
+
+template <typename T>
+srl_status PolicyServer<T>::KlTo(void* ctx, const int64_t* indices, int64_t count, const double* reference, double* kl,
+                                 srl_error* err) {
+  return sdk::Guard(err, [&] {
+    PolicyServer& s = Self<T>(ctx);
+    s.Gather(indices, count);
+    AlignedVector<T>& theta = s.policy_.params();
+    CheckFinite(reference, static_cast<int64_t>(theta.size()), "reference");
+    // pi_ref's distribution on the samples: the network at the reference parameters, with
+    // theta put back afterwards whatever happens
+    s.in_.assign(theta.begin(), theta.end());
+    struct Restore {
+      AlignedVector<T>& theta;
+      const AlignedVector<T>& saved;
+      ~Restore() { std::copy(saved.begin(), saved.end(), theta.begin()); }
+    };
+    typename Policy<T>::Snapshot ref;
+    {
+      const Restore restore{theta, s.in_};
+      std::copy(reference, reference + theta.size(), theta.begin());
+      ref = s.policy_.Distribution(s.obs_);
+    }
+    s.kl_.resize(count);
+    s.policy_.Evaluate(s.obs_, s.actions_, ref.outputs, ref.log_std, nullptr, s.kl_.data(), nullptr);
+    std::copy(s.kl_.begin(), s.kl_.end(), kl);
   });
 }
 

@@ -48,6 +48,8 @@ class PolicyServer {
                                         double damping, double* out, srl_error* err);
   static srl_status OptimizerStep(void* ctx, const double* grad, srl_error* err);
   static srl_status Permutation(void* ctx, int64_t* out, int64_t count, srl_error* err);
+  static srl_status KlTo(void* ctx, const int64_t* indices, int64_t count, const double* reference, double* kl,
+                         srl_error* err);
 
   // Copies the selected columns into the gather buffers; throws on bad indices.
   void Gather(const int64_t* indices, int64_t count);

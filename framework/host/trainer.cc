@@ -172,7 +172,8 @@ Trainer::UpdateOutcome Trainer::Update(const BatchEstimates& e, double cost_retu
                         config_.cost_limit,         lengths.empty() ? kNaN : Mean(lengths),
                         counters_.iteration,        config_.iterations,
                         e.reward.advantages.data(), e.cost.advantages.data(),
-                        config_.cost_gamma};
+                        config_.cost_gamma,         config_.gamma,
+                        config_.gae_lambda};
   const srl_policy_service service = server_.service();
   try {
     out.stats = algo_.Update(batch, service);

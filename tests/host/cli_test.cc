@@ -4,6 +4,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "cli_runner.h"
 #include "srl/abi/srl_plugin.h"
@@ -360,6 +362,34 @@ TEST(Cli, AComponentTwoPluginsProvideIsNamedByItsPlugin) {
   EXPECT_TRUE(fs::exists(fs::path(run) / "summary.json"));
   const CliResult listed = RunCli(odd + "list");
   EXPECT_NE(listed.out.find("[also in another plugin: name it shadowing:ppo]"), std::string::npos) << listed.out;
+}
+
+// ABI 1.3 through the whole pipeline: the batch carries the host's gamma and GAE lambda,
+// and the policy service's kl_to agrees with evaluate's KL to pi_k (the probe plugin
+// reports what it saw as Algo/* columns).
+TEST(Cli, TheBatchAndThePolicyServiceCarryWhatAbi13Added) {
+  TempDir dir;
+  const std::string odd = std::string("--plugin-dir '") + SRL_TEST_ODD_PLUGIN_DIR + "' ";
+  const std::string run = dir / "run";
+  const CliResult r = RunCli(odd +
+                             "train --algo batch_probe --env cartsafe --iterations 2 --set steps_per_iteration=256 "
+                             "--set gamma=0.97 --set gae_lambda=0.9 --out '" +
+                             run + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::istringstream rows(ReadText(fs::path(run) / "progress.jsonl"));
+  int count = 0;
+  for (std::string line; std::getline(rows, line); ++count) {
+    const nlohmann::json row = nlohmann::json::parse(line);
+    EXPECT_EQ(row["Algo/gamma"], 0.97);
+    EXPECT_EQ(row["Algo/gae_lambda"], 0.9);
+    EXPECT_EQ(row["Algo/kl_to_self"], 0.0);
+    const double kl = row["Algo/kl_pi_k"].get<double>();
+    EXPECT_GT(kl, 0.0);
+    // the same KL up to the float networks' rounding: evaluate compares with the outputs
+    // stored at sampling time, kl_to runs the network at theta_k again on another batch shape
+    EXPECT_NEAR(row["Algo/kl_to_theta_k"].get<double>(), kl, 1e-3 * kl);
+  }
+  EXPECT_EQ(count, 2);
 }
 
 }  // namespace srl::testing

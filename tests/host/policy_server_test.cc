@@ -122,5 +122,44 @@ TEST_F(PolicyServerTest, PermutationIsSeededAndComplete) {
   EXPECT_NE(a, b);
 }
 
+// kl_to (ABI 1.3) is evaluate's KL against any parameter vector: 0 against theta itself,
+// evaluate's KL against the sampling parameters theta_k, KL(pi_theta || pi_ref) computed
+// from the policy at the reference parameters otherwise; theta is left as it was.
+TEST_F(PolicyServerTest, KlToComparesWithAnyParameterVector) {
+  const int64_t idx[] = {1, 5, 8};
+  const int64_t n = policy_.num_params();
+  std::vector<double> theta_k(n), moved(n), reference(n);
+  ASSERT_EQ(s_.get_params(s_.ctx, theta_k.data(), &err_), SRL_OK);
+  for (int64_t i = 0; i < n; ++i) moved[i] = theta_k[i] + 0.05 * std::sin(1.0 + static_cast<double>(i));
+  for (int64_t i = 0; i < n; ++i) reference[i] = theta_k[i] - 0.03 * std::cos(2.0 + static_cast<double>(i));
+  ASSERT_EQ(s_.set_params(s_.ctx, moved.data(), &err_), SRL_OK);
+
+  double self[3], to_k[3], kl_k[3], to_ref[3];
+  ASSERT_EQ(s_.kl_to(s_.ctx, idx, 3, moved.data(), self, &err_), SRL_OK) << message_;
+  ASSERT_EQ(s_.kl_to(s_.ctx, idx, 3, theta_k.data(), to_k, &err_), SRL_OK) << message_;
+  ASSERT_EQ(s_.evaluate(s_.ctx, idx, 3, nullptr, kl_k, nullptr, &err_), SRL_OK);
+  ASSERT_EQ(s_.kl_to(s_.ctx, idx, 3, reference.data(), to_ref, &err_), SRL_OK) << message_;
+  std::vector<double> after(n);
+  ASSERT_EQ(s_.get_params(s_.ctx, after.data(), &err_), SRL_OK);
+  EXPECT_EQ(after, moved);
+
+  // pi_ref's outputs on the samples, from a policy that holds the reference parameters
+  Policy<double> at_reference = policy_;
+  std::copy(reference.begin(), reference.end(), at_reference.params().begin());
+  for (int j = 0; j < 3; ++j) {
+    EXPECT_NEAR(self[j], 0.0, 1e-12);
+    EXPECT_GT(kl_k[j], 1e-6);  // theta moved
+    EXPECT_NEAR(to_k[j], kl_k[j], 1e-12);
+    const Policy<double>::Snapshot ref = at_reference.Distribution(obs_.col(idx[j]));
+    double expected;
+    policy_.Evaluate(obs_.col(idx[j]), actions_.col(idx[j]), ref.outputs, ref.log_std, nullptr, &expected, nullptr);
+    EXPECT_GT(expected, 1e-6);
+    EXPECT_NEAR(to_ref[j], expected, 1e-12);
+  }
+  std::vector<double> bad = reference;
+  bad[0] = std::nan("");
+  EXPECT_EQ(s_.kl_to(s_.ctx, idx, 3, bad.data(), to_ref, &err_), SRL_ERR_NUMERIC);
+}
+
 }  // namespace
 }  // namespace srl::host

@@ -8,7 +8,7 @@ foreach(bad wrong_major newer_minor older_minor no_entry bad_env bad_spec)
 endforeach()
 
 # Plugins for the registry's discovery tests, in a folder of their own.
-foreach(odd unresolved shadowing)
+foreach(odd unresolved shadowing batch_probe)
   add_library(test_${odd} MODULE ${odd}.cc)
   target_link_libraries(test_${odd} PRIVATE srl::sdk)
   set_target_properties(test_${odd} PROPERTIES PREFIX ""

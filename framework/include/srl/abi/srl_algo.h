@@ -32,6 +32,10 @@ typedef struct srl_batch {
   const double* raw_advantages;
   const double* raw_cost_advantages;
   double cost_gamma; /* ABI 1.1: the discount of J_C and of the cost advantages */
+  /* ABI 1.3: the host's reward discount and GAE lambda (of both advantages), for update
+   * rules that redo an estimate themselves */
+  double gamma;
+  double gae_lambda;
 } srl_batch;
 
 /* Host callbacks on the policy. `ctx` is passed back to every call. Index arrays select
@@ -64,6 +68,11 @@ typedef struct srl_policy_service {
   srl_status (*optimizer_step)(void* ctx, const double* grad, srl_error* err);
   /* Writes a permutation of [0, count) drawn from the run's seeded algorithm stream. */
   srl_status (*permutation)(void* ctx, int64_t* out, int64_t count, srl_error* err);
+  /* ABI 1.3: per selected sample, KL(pi_theta || pi_ref) summed over action dimensions,
+   * where pi_ref is the policy with parameters `reference` (num_params doubles, e.g. an
+   * intermediate policy the plugin keeps): evaluate's KL against any policy, not only pi_k. */
+  srl_status (*kl_to)(void* ctx, const int64_t* indices, int64_t count, const double* reference, double* kl,
+                      srl_error* err);
 } srl_policy_service;
 
 typedef struct srl_algo_api {

@@ -64,6 +64,18 @@ class PolicyService {
     Check([&](srl_error* e) { return s_.optimizer_step(s_.ctx, grad.data(), e); });
   }
 
+  // Per-sample KL(pi_theta || pi_ref) at the current theta, pi_ref being the policy with
+  // parameters `reference` (num_params values), e.g. an intermediate policy (ABI 1.3).
+  void KlTo(std::span<const int64_t> indices, std::span<const double> reference, std::span<double> kl) const {
+    if (static_cast<int64_t>(reference.size()) != num_params() || kl.size() != indices.size()) {
+      throw Error(SRL_ERR_INVALID_ARGUMENT,
+                  "policy service: KlTo needs num_params reference values and one kl per index");
+    }
+    Check([&](srl_error* e) {
+      return s_.kl_to(s_.ctx, indices.data(), static_cast<int64_t>(indices.size()), reference.data(), kl.data(), e);
+    });
+  }
+
   // A seeded permutation of [0, count).
   std::vector<int64_t> Permutation(int64_t count) const {
     std::vector<int64_t> out(count);
