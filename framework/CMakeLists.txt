@@ -50,7 +50,7 @@ target_include_directories(srl_experiment PRIVATE ${CMAKE_BINARY_DIR}/generated)
 add_dependencies(srl_experiment srl_commit_header)
 target_link_libraries(srl_experiment PUBLIC srl_host)
 
-add_executable(safe-rl-bench app/main.cc app/cli.cc app/grid_command.cc app/progress_display.cc
+add_executable(safe-rl-bench app/main.cc app/check_command.cc app/cli.cc app/grid_command.cc app/progress_display.cc
   app/training_processes.cc app/tune_command.cc)
 target_link_libraries(safe-rl-bench PRIVATE srl_experiment CLI11::CLI11 NLopt::nlopt)
 target_include_directories(safe-rl-bench PRIVATE ${CMAKE_BINARY_DIR}/generated)

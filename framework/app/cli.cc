@@ -12,6 +12,7 @@
 #include <tuple>
 #include <vector>
 
+#include "check_command.h"
 #include "framework/experiment/leaderboard.h"
 #include "framework/host/checkpoint.h"
 #include "framework/host/config_schema.h"
@@ -87,13 +88,9 @@ int64_t StopAfter(const std::string& text) {
 }
 
 // The user's configuration: --config file, then --set, then --seed/--iterations.
-json UserConfig(const TrainArgs& a) {
-  json user = json::object();
-  if (!a.config_file.empty()) {
-    user = host::ReadJsonFileStrictly(a.config_file, "--config");
-    if (!user.is_object()) throw Error("--config '" + a.config_file + "' must hold a JSON object");
-  }
-  for (const std::string& s : a.sets) {
+// Puts each --set KEY=VALUE into `user` (VALUE read as JSON, else as a string).
+void ApplySets(const std::vector<std::string>& sets, json& user) {
+  for (const std::string& s : sets) {
     const size_t eq = s.find('=');
     if (eq == std::string::npos || eq == 0) throw Error("--set '" + s + "' is not key=value");
     try {
@@ -102,6 +99,15 @@ json UserConfig(const TrainArgs& a) {
       throw Error("--set '" + s + "': " + e.what());
     }
   }
+}
+
+json UserConfig(const TrainArgs& a) {
+  json user = json::object();
+  if (!a.config_file.empty()) {
+    user = host::ReadJsonFileStrictly(a.config_file, "--config");
+    if (!user.is_object()) throw Error("--config '" + a.config_file + "' must hold a JSON object");
+  }
+  ApplySets(a.sets, user);
   // --seed and --iterations: exact integers, range-checked with the other host keys
   for (const auto& [option, key, text] :
        {std::tuple{"--seed", "seed", &a.seed}, std::tuple{"--iterations", "iterations", &a.iterations}}) {
@@ -253,7 +259,7 @@ std::string VersionText() {
          std::to_string(SRL_ABI_VERSION_MINOR) + ", commit " + SRL_HOST_COMMIT + ")";
 }
 
-constexpr const char* kCommands[] = {"train", "list", "describe", "grid", "leaderboard", "tune"};
+constexpr const char* kCommands[] = {"train", "list", "describe", "check", "grid", "leaderboard", "tune"};
 
 bool IsCommand(const std::string& word) {
   return std::find(std::begin(kCommands), std::end(kCommands), word) != std::end(kCommands);
@@ -319,6 +325,11 @@ struct TuneArgs {
   int jobs = 1;
 };
 
+struct CheckArgs {
+  std::string plugin;
+  std::vector<std::string> sets;
+};
+
 // Every command's arguments, as the parser fills them.
 struct Arguments {
   std::vector<std::string> plugin_dirs;
@@ -327,6 +338,7 @@ struct Arguments {
   GridArgs grid;
   LeaderboardArgs leaderboard;
   TuneArgs tune;
+  CheckArgs check;
 };
 
 void AddTrainCommand(CLI::App& app, TrainArgs& t) {
@@ -345,8 +357,12 @@ void AddTrainCommand(CLI::App& app, TrainArgs& t) {
   RefuseEmptyValues(*train);
 }
 
-void AddPluginCommands(CLI::App& app, DescribeArgs& d) {
+void AddPluginCommands(CLI::App& app, DescribeArgs& d, CheckArgs& c) {
   app.add_subcommand("list", "list the plugins found, their versions and files");
+  CLI::App* check = app.add_subcommand("check", "run the conformance checks on one plugin library");
+  check->add_option("plugin", c.plugin, "the plugin's shared library")->required();
+  check->add_option("--set", c.sets, "key=value: a setting of every component instead of its default (repeatable)");
+  RefuseEmptyValues(*check);
   CLI::App* describe = app.add_subcommand("describe", "show the configuration schema of a plugin or of the host");
   describe->add_option("name", d.name, "algorithm, environment, or 'host'")->required();
   describe->add_flag("--json", d.json, "print the schema as JSON");
@@ -380,6 +396,12 @@ int RunCommand(const CLI::App& app, const Arguments& a) {
   if (app.got_subcommand("leaderboard")) {
     return Leaderboard(a.leaderboard.roots, a.leaderboard.out, a.leaderboard.format, a.leaderboard.options);
   }
+  // check loads the one library it is given and nothing from the search path
+  if (app.got_subcommand("check")) {
+    json config = json::object();
+    ApplySets(a.check.sets, config);
+    return RunCheck(a.check.plugin, config);
+  }
   for (const std::string& dir : a.plugin_dirs) {
     std::error_code ec;
     if (!std::filesystem::is_directory(dir, ec)) throw Error("--plugin-dir '" + dir + "' is not a folder");
@@ -404,7 +426,7 @@ int RunCli(int argc, char** argv) {
   app.add_option("--plugin-dir", a.plugin_dirs, "extra folder to search for plugins (repeatable)");
   app.set_version_flag("--version", VersionText());
   AddTrainCommand(app, a.train);
-  AddPluginCommands(app, a.describe);
+  AddPluginCommands(app, a.describe, a.check);
   AddExperimentCommands(app, a.grid, a.leaderboard, a.tune);
 
   std::vector<std::string> args = WithImplicitTrain(argc, argv);

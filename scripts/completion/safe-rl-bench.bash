@@ -16,7 +16,7 @@ _safe_rl_bench() {
   command=
   for word in "${COMP_WORDS[@]:1:COMP_CWORD-1}"; do
     case "$word" in
-      train | list | describe | grid | leaderboard | tune) command=$word; break ;;
+      train | list | describe | check | grid | leaderboard | tune) command=$word; break ;;
     esac
   done
   case "$prev" in
@@ -28,7 +28,7 @@ _safe_rl_bench() {
   esac
   local options
   case "$command" in
-    "") options="train list describe grid leaderboard tune --plugin-dir --version --help" ;;
+    "") options="train list describe check grid leaderboard tune --plugin-dir --version --help" ;;
     train) options="--algo --env --seed --iterations --trace-iterations --set --config --out --resume --stop-after --help" ;;
     describe)
       options="--json --help host $(_safe_rl_bench_components algorithm) $(_safe_rl_bench_components environment)" ;;
@@ -36,9 +36,10 @@ _safe_rl_bench() {
     leaderboard) options="-o --output --format --reference --window --help" ;;
     tune) options="--jobs --help" ;;
     list) options="--help" ;;
+    check) options="--set --help" ;;
   esac
   COMPREPLY=($(compgen -W "$options" -- "$cur"))
-  if [[ ${#COMPREPLY[@]} -eq 0 && "$command" =~ ^(grid|tune|leaderboard)$ ]]; then
+  if [[ ${#COMPREPLY[@]} -eq 0 && "$command" =~ ^(grid|tune|leaderboard|check)$ ]]; then
     COMPREPLY=($(compgen -f -- "$cur"))
   fi
 }

@@ -37,3 +37,7 @@ srl_add_test(bad_input_test SOURCES bad_input_test.cc cli_runner.cc LIBRARIES nl
 target_compile_definitions(bad_input_test PRIVATE SRL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_dependencies(bad_input_test safe-rl-bench srl_classic srl_ppo srl_focops srl_cpo srl_ppo_lagrangian
   srl_trpo_lagrangian srl_pcpo srl_mujoco test_bad_env test_bad_spec test_wrong_major)
+
+srl_add_test(check_test SOURCES check_test.cc cli_runner.cc)
+add_dependencies(check_test srl_classic srl_mujoco srl_focops srl_cpo srl_pcpo srl_ppo srl_ppo_lagrangian
+  srl_trpo_lagrangian test_unseeded_env test_forgetful_algo test_older_minor test_wrong_major test_bad_env)

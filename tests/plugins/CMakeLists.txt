@@ -1,6 +1,6 @@
 # Deliberately broken plugins for the host's refusal tests, and an environment that
 # returns non-finite values. They land outside the normal plugin folder.
-foreach(bad wrong_major newer_minor older_minor no_entry bad_env bad_spec)
+foreach(bad wrong_major newer_minor older_minor no_entry bad_env bad_spec unseeded_env forgetful_algo)
   add_library(test_${bad} MODULE ${bad}.cc)
   target_link_libraries(test_${bad} PRIVATE srl::sdk)
   set_target_properties(test_${bad} PROPERTIES PREFIX ""

@@ -1,0 +1,87 @@
+// `safe-rl-bench check`: every bundled plugin passes every check, and each deliberately
+// broken plugin fails the check for what it breaks (and only that where it is the one defect).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli_runner.h"
+
+namespace srl::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The FAIL lines of a check's output.
+std::vector<std::string> Failures(const std::string& out) {
+  std::vector<std::string> lines;
+  std::istringstream in(out);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("FAIL", 0) == 0) lines.push_back(line);
+  }
+  return lines;
+}
+
+std::string Joined(const std::vector<std::string>& lines) {
+  std::string text;
+  for (const std::string& l : lines) text += l + "\n";
+  return text;
+}
+
+TEST(Check, EveryBundledPluginPasses) {
+  int plugins = 0;
+  for (const auto& entry : fs::directory_iterator(SRL_TEST_PLUGIN_DIR)) {
+    if (entry.path().extension() != ".so") continue;
+    ++plugins;
+    const CliResult r = RunCli("check '" + entry.path().string() + "'");
+    EXPECT_EQ(r.code, 0) << entry.path() << "\n" << r.out << r.err;
+    EXPECT_TRUE(Failures(r.out).empty()) << Joined(Failures(r.out));
+    EXPECT_NE(r.out.find(": 0 checks failed"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("PASS  descriptor"), std::string::npos) << r.out;
+  }
+  EXPECT_EQ(plugins, 8);
+}
+
+// The broken plugin `file` (in the bad-plugin folder) fails exactly the checks that contain
+// one of `expected`.
+void ExpectFailures(const std::string& file, const std::string& sets, const std::vector<std::string>& expected) {
+  const CliResult r = RunCli("check '" + std::string(SRL_TEST_BAD_PLUGIN_DIR) + "/" + file + "'" + sets);
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  const std::vector<std::string> failures = Failures(r.out);
+  EXPECT_EQ(failures.size(), expected.size()) << Joined(failures);
+  for (const std::string& what : expected) {
+    bool found = false;
+    for (const std::string& f : failures) found = found || f.find(what) != std::string::npos;
+    EXPECT_TRUE(found) << "no failure of '" << what << "' in\n" << Joined(failures);
+  }
+}
+
+TEST(Check, BrokenPluginsFailTheCheckTheyBreak) {
+  ExpectFailures("test_unseeded_env.so", "",
+                 {"reset is seeded and restores the whole state",
+                  "two instances with one seed and one action sequence step identically"});
+  ExpectFailures("test_forgetful_algo.so", "",
+                 {"continues identically after SaveState and LoadState (Gaussian policy)",
+                  "continues identically after SaveState and LoadState (categorical policy)"});
+  ExpectFailures("test_older_minor.so", "", {"a corrupt state is refused: it was loaded"});
+  ExpectFailures("test_wrong_major.so", "", {"descriptor: loads"});
+  // non-finite from the fourth step on: every check that steps it that far
+  ExpectFailures("test_bad_env.so", " --set after=3 --set what=nan_obs",
+                 {"reset is seeded", "random steps give finite outputs", "step identically",
+                  "never both set", "a step after the episode ended"});
+}
+
+TEST(Check, RefusesAFileThatIsNoPluginAndABadSetting) {
+  const CliResult missing = RunCli("check /nonexistent/plugin.so");
+  EXPECT_EQ(missing.code, 1);
+  EXPECT_NE(missing.out.find("FAIL  descriptor"), std::string::npos) << missing.out;
+  const CliResult bad = RunCli("check '" + std::string(SRL_TEST_PLUGIN_DIR) + "/srl_ppo.so' --set nothing=1");
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.out.find("FAIL  algorithm 'ppo': its schema parses and its defaults are valid"), std::string::npos)
+      << bad.out;
+}
+
+}  // namespace
+}  // namespace srl::testing
