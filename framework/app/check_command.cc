@@ -125,15 +125,14 @@ void CheckEnvironment(Report& report, const host::ComponentRef& ref, const json&
     Rollout(env, steps);  // the instance refuses a non-finite value with an Error
     return std::string();
   });
-  report.Check(name + ": two instances with one seed and one action sequence step identically",
-               [&]() -> std::string {
-                 host::EnvInstance a(ref, config), b(ref, config);
-                 const std::vector<StepRecord> x = Rollout(a, steps), y = Rollout(b, steps);
-                 for (size_t t = 0; t < x.size(); ++t) {
-                   if (!(x[t] == y[t])) return "they differ at step " + std::to_string(t);
-                 }
-                 return "";
-               });
+  report.Check(name + ": two instances with one seed and one action sequence step identically", [&]() -> std::string {
+    host::EnvInstance a(ref, config), b(ref, config);
+    const std::vector<StepRecord> x = Rollout(a, steps), y = Rollout(b, steps);
+    for (size_t t = 0; t < x.size(); ++t) {
+      if (!(x[t] == y[t])) return "they differ at step " + std::to_string(t);
+    }
+    return "";
+  });
   report.Check(name + ": terminated and truncated are never both set", [&]() -> std::string {
     host::EnvInstance env(ref, config);
     for (const StepRecord& r : Rollout(env, steps)) {

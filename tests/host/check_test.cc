@@ -69,8 +69,8 @@ TEST(Check, BrokenPluginsFailTheCheckTheyBreak) {
   ExpectFailures("test_wrong_major.so", "", {"descriptor: loads"});
   // non-finite from the fourth step on: every check that steps it that far
   ExpectFailures("test_bad_env.so", " --set after=3 --set what=nan_obs",
-                 {"reset is seeded", "random steps give finite outputs", "step identically",
-                  "never both set", "a step after the episode ended"});
+                 {"reset is seeded", "random steps give finite outputs", "step identically", "never both set",
+                  "a step after the episode ended"});
 }
 
 TEST(Check, RefusesAFileThatIsNoPluginAndABadSetting) {
