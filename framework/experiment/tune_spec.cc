@@ -73,7 +73,7 @@ double RoundForTuning(double x) { return std::stod(ValueText(x)); }
 
 TuneSpec ParseTuneSpec(const nlohmann::json& spec, const std::filesystem::path& base) {
   if (!spec.is_object()) throw Error("tune spec must be a JSON object");
-  if (spec.value("format", "") != kFormat)
+  if (!spec.contains("format") || spec["format"] != kFormat)
     throw Error(std::string("tune spec: \"format\" must be \"") + kFormat + "\"");
   static const char* const kKnown[] = {"format", "description",     "out",         "algo",
                                        "env",    "seeds",           "set",         "parameters",
@@ -97,9 +97,9 @@ TuneSpec ParseTuneSpec(const nlohmann::json& spec, const std::filesystem::path& 
   if (!t.set.is_object()) throw Error("tune spec: \"set\" must be an object of --set keys");
   if (t.set.contains("seed")) throw Error("tune spec: \"seed\" comes from \"seeds\", not \"set\"");
   t.parameters = ReadParameters(spec, t.set);
-  t.method = spec.value("method", "cobyla");
-  if (t.method != "cobyla" && t.method != "bobyqa")
-    throw Error("tune spec: \"method\" must be \"cobyla\" or \"bobyqa\"");
+  const nlohmann::json method = spec.value("method", nlohmann::json("cobyla"));
+  if (method != "cobyla" && method != "bobyqa") throw Error("tune spec: \"method\" must be \"cobyla\" or \"bobyqa\"");
+  t.method = method.get<std::string>();
   if (t.method == "bobyqa" && t.parameters.size() < 2) {
     throw Error("tune spec: bobyqa needs at least 2 parameters; use cobyla for one");
   }

@@ -124,6 +124,12 @@ nlohmann::json ParseSchema(const char* schema, std::string_view owner) {
       if (!spec.is_object() || !spec.contains("type") || !spec.contains("default")) {
         throw Error("key '" + key + "' needs \"type\" and \"default\"");
       }
+      // read only for some values (a null, an empty array), so checked here for every key
+      for (const char* flag : {"nullable", "allow_empty"}) {
+        if (spec.contains(flag) && !spec[flag].is_boolean()) {
+          throw Error("key '" + key + "': \"" + flag + "\" must be true or false");
+        }
+      }
       CheckValue(spec, spec["default"], "the default of '" + key + "'");
     }
     return parsed;

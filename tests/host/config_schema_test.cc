@@ -94,6 +94,10 @@ TEST(ConfigSchema, RefusesMalformedSchemas) {
   EXPECT_THROW(ParseSchema("{not json", "p"), Error);
   EXPECT_THROW(ParseSchema(R"({"k": {"type": "number"}})", "p"), Error);  // no default
   EXPECT_THROW(ParseSchema("[1]", "p"), Error);
+  // a flag read only for a null or an empty value must be a boolean up front, or a null
+  // user value would meet it unchecked in ResolveConfig
+  EXPECT_THROW(ParseSchema(R"({"k": {"type": "number", "default": 1, "nullable": "yes"}})", "p"), Error);
+  EXPECT_THROW(ParseSchema(R"({"k": {"type": "integer_array", "default": [1], "allow_empty": 0}})", "p"), Error);
 }
 
 TEST(ConfigSchema, ParsesSetValues) {

@@ -69,6 +69,9 @@ TEST(TuneSpec, RefusesBadSpecsNamingTheProblem) {
   EXPECT_NE(RefusalOf({{"set", {{"algo.lambda", 2.0}}}}).find("also fixed"), std::string::npos);
   EXPECT_NE(RefusalOf({{"set", {{"seed", 2}}}}).find("\"seed\""), std::string::npos);
   EXPECT_NE(RefusalOf({{"method", "nelder-mead"}}).find("method"), std::string::npos);
+  // of another type than a string: refused with the message, not a JSON library exception
+  EXPECT_NE(RefusalOf({{"format", {{"a", 1}}}}).find("\"format\" must be"), std::string::npos);
+  EXPECT_NE(RefusalOf({{"method", {{"name", "cobyla"}}}}).find("\"method\" must be"), std::string::npos);
   EXPECT_NE(RefusalOf({{"method", "bobyqa"}, {"parameters", {{"algo.nu_max", nullptr}}}}).find("at least 2"),
             std::string::npos);
   EXPECT_NE(RefusalOf({{"max_evaluations", 0}}).find("max_evaluations"), std::string::npos);
