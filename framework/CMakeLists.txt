@@ -28,7 +28,8 @@ add_custom_target(srl_commit_header
 add_library(srl_host STATIC
   host/checkpoint.cc host/config_schema.cc host/env_instance.cc host/algo_instance.cc host/json_file.cc host/machine.cc
   host/host_config.cc host/plugin_registry.cc host/policy_server.cc host/progress_log.cc
-  host/run_directory.cc host/run_files.cc host/run_setup.cc host/sampler.cc host/suggest.cc host/thread_pool.cc host/trace.cc host/trainer.cc host/critics.cc host/run_counters.cc host/progress_row.cc host/memory_estimate.cc)
+  host/run_directory.cc host/run_files.cc host/run_setup.cc host/sampler.cc host/suggest.cc host/thread_pool.cc host/trace.cc host/trainer.cc host/critics.cc host/run_counters.cc host/progress_row.cc host/memory_estimate.cc
+  host/evaluation.cc host/policy_export.cc host/trained_run.cc)
 # The episode statistics are sums of products (sum_t gamma^t c_t). GCC fuses a product and
 # a sum into one FMA or not depending on how a function was inlined (-ffp-contract=fast is
 # its default), which would make a run's bits depend on how the sampler's code is arranged;
@@ -50,8 +51,8 @@ target_include_directories(srl_experiment PRIVATE ${CMAKE_BINARY_DIR}/generated)
 add_dependencies(srl_experiment srl_commit_header)
 target_link_libraries(srl_experiment PUBLIC srl_host)
 
-add_executable(safe-rl-bench app/main.cc app/check_command.cc app/cli.cc app/grid_command.cc app/progress_display.cc
-  app/training_processes.cc app/tune_command.cc)
+add_executable(safe-rl-bench app/main.cc app/check_command.cc app/cli.cc app/eval_command.cc app/export_command.cc
+  app/grid_command.cc app/progress_display.cc app/training_processes.cc app/tune_command.cc)
 target_link_libraries(safe-rl-bench PRIVATE srl_experiment CLI11::CLI11 NLopt::nlopt)
 target_include_directories(safe-rl-bench PRIVATE ${CMAKE_BINARY_DIR}/generated)
 add_dependencies(safe-rl-bench srl_commit_header)

@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "check_command.h"
+#include "eval_command.h"
+#include "export_command.h"
 #include "framework/experiment/leaderboard.h"
 #include "framework/host/checkpoint.h"
 #include "framework/host/config_schema.h"
@@ -259,7 +261,8 @@ std::string VersionText() {
          std::to_string(SRL_ABI_VERSION_MINOR) + ", commit " + SRL_HOST_COMMIT + ")";
 }
 
-constexpr const char* kCommands[] = {"train", "list", "describe", "check", "grid", "leaderboard", "tune"};
+constexpr const char* kCommands[] = {"train",  "list",        "describe", "check", "eval",
+                                     "export", "leaderboard", "grid",     "tune"};
 
 bool IsCommand(const std::string& word) {
   return std::find(std::begin(kCommands), std::end(kCommands), word) != std::end(kCommands);
@@ -330,6 +333,16 @@ struct CheckArgs {
   std::vector<std::string> sets;
 };
 
+struct EvalArgs {
+  EvalRequest request;
+  std::string seed;  // exact, checked by IntegerOption
+  std::vector<std::string> sets;
+};
+
+struct ExportArgs {
+  std::string run, checkpoint = "latest", out;
+};
+
 // Every command's arguments, as the parser fills them.
 struct Arguments {
   std::vector<std::string> plugin_dirs;
@@ -339,6 +352,8 @@ struct Arguments {
   LeaderboardArgs leaderboard;
   TuneArgs tune;
   CheckArgs check;
+  EvalArgs eval;
+  ExportArgs export_;
 };
 
 void AddTrainCommand(CLI::App& app, TrainArgs& t) {
@@ -368,6 +383,59 @@ void AddPluginCommands(CLI::App& app, DescribeArgs& d, CheckArgs& c) {
   describe->add_flag("--json", d.json, "print the schema as JSON");
 }
 
+void AddPolicyCommands(CLI::App& app, EvalArgs& e, ExportArgs& x) {
+  CLI::App* eval = app.add_subcommand("eval", "run full episodes of a run's trained policy; write RUN/eval/NAME.json");
+  eval->add_option("run", e.request.run, "the run directory")->required();
+  eval->add_option("--episodes", e.request.episodes, "episodes to run (default 10)")->check(CLI::Range(1, 1000000));
+  eval->add_option("--mode", e.request.mode, "mean (deterministic, default) or sample")
+      ->check(CLI::IsMember({"mean", "sample"}));
+  eval->add_option("--seed", e.seed, "seed of the episodes (default: the run's seed)");
+  eval->add_option("--checkpoint", e.request.checkpoint, "latest (default) or an iteration the run kept");
+  eval->add_option("--set", e.sets, "env.key=value: evaluate under another environment setting (repeatable)");
+  eval->add_option("--name", e.request.name, "file name in RUN/eval/ (default CHECKPOINT-MODE)");
+  RefuseEmptyValues(*eval);
+
+  CLI::App* exp = app.add_subcommand("export", "write a run's trained policy as policy.json (see srl/policy.h)");
+  exp->add_option("run", x.run, "the run directory")->required();
+  exp->add_option("--out", x.out, "the policy file to write")->required();
+  exp->add_option("--checkpoint", x.checkpoint, "latest (default) or an iteration the run kept");
+  RefuseEmptyValues(*exp);
+}
+
+// The eval request of the parsed arguments: --seed exact, --set only env.KEY settings.
+EvalRequest MakeEvalRequest(const EvalArgs& e, const std::string& command_line) {
+  EvalRequest r = e.request;
+  r.command_line = command_line;
+  if (!e.seed.empty()) {
+    const json seed = IntegerOption("--seed", e.seed);
+    if (!seed.is_number_unsigned()) throw Error("--seed '" + e.seed + "' must not be negative");
+    r.seed = seed.get<uint64_t>();
+  }
+  json user = json::object();
+  ApplySets(e.sets, user);
+  for (const auto& [key, value] : user.items()) {
+    if (key != "env") throw Error("eval --set takes env.KEY settings only ('" + key + "' is not one)");
+  }
+  if (user.contains("env")) r.env_overrides = user["env"];
+  return r;
+}
+
+// The command line as one shell-quoted string, for the files that record it.
+std::string QuotedCommandLine(int argc, char** argv) {
+  std::string line;
+  for (int i = 0; i < argc; ++i) {
+    const std::string word = argv[i];
+    const bool plain =
+        !word.empty() &&
+        word.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_./=:,+@") ==
+            std::string::npos;
+    std::string quoted = "'";
+    for (char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    line += (i ? " " : "") + (plain ? word : quoted + "'");
+  }
+  return line;
+}
+
 void AddExperimentCommands(CLI::App& app, GridArgs& g, LeaderboardArgs& l, TuneArgs& t) {
   CLI::App* grid = app.add_subcommand("grid", "run an experiment grid (JSON spec) as separate training processes");
   grid->add_option("spec", g.spec, "grid spec file (format \"safe-rl-bench grid 1\")")->required();
@@ -391,7 +459,7 @@ void AddExperimentCommands(CLI::App& app, GridArgs& g, LeaderboardArgs& l, TuneA
 }
 
 // Runs the command the parser chose; throws Error for a refused one.
-int RunCommand(const CLI::App& app, const Arguments& a) {
+int RunCommand(const CLI::App& app, const Arguments& a, const std::string& command_line) {
   // leaderboard reads run files only: it loads no plugin, so no plugin can break it
   if (app.got_subcommand("leaderboard")) {
     return Leaderboard(a.leaderboard.roots, a.leaderboard.out, a.leaderboard.format, a.leaderboard.options);
@@ -412,6 +480,8 @@ int RunCommand(const CLI::App& app, const Arguments& a) {
   if (app.got_subcommand("list")) return List(registry);
   if (app.got_subcommand("describe")) return Describe(a.describe.name, a.describe.json, registry);
   if (app.got_subcommand("train")) return Train(a.train, a.plugin_dirs, registry);
+  if (app.got_subcommand("eval")) return RunEval(MakeEvalRequest(a.eval, command_line), registry);
+  if (app.got_subcommand("export")) return RunExport(a.export_.run, a.export_.checkpoint, a.export_.out, registry);
   if (app.got_subcommand("grid")) return RunGrid(a.grid.spec, a.grid.jobs, a.grid.dry_run, a.plugin_dirs, registry);
   return RunTune(a.tune.spec, a.tune.jobs, a.plugin_dirs, registry);
 }
@@ -427,6 +497,7 @@ int RunCli(int argc, char** argv) {
   app.set_version_flag("--version", VersionText());
   AddTrainCommand(app, a.train);
   AddPluginCommands(app, a.describe, a.check);
+  AddPolicyCommands(app, a.eval, a.export_);
   AddExperimentCommands(app, a.grid, a.leaderboard, a.tune);
 
   std::vector<std::string> args = WithImplicitTrain(argc, argv);
@@ -444,7 +515,7 @@ int RunCli(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   try {
-    return RunCommand(app, a);
+    return RunCommand(app, a, QuotedCommandLine(argc, argv));
   } catch (const std::exception& e) {  // srl::host::Error and any other
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

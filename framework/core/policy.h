@@ -35,6 +35,9 @@ class Policy {
   // Values per action: the dimension (Gaussian) or 1 (Categorical).
   int action_dim() const { return kind_ == ActionKind::kGaussian ? net_.output_dim() : 1; }
   int64_t num_params() const { return static_cast<int64_t>(theta_.size()); }
+  // The network's layer sizes {obs_dim, hidden..., outputs}; its parameters come first in
+  // params(), per layer W (out x in, column-major) then b; the log-std follows (Gaussian).
+  const std::vector<int>& layer_sizes() const { return net_.sizes(); }
   AlignedVector<T>& params() { return theta_; }
   const AlignedVector<T>& params() const { return theta_; }
 

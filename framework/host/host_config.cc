@@ -30,7 +30,10 @@ const nlohmann::json& HostSchema() {
     "critic_l2": {"type": "number", "default": 0.001, "min": 0, "doc": "L2 penalty on critic parameters"},
     "score_window": {"type": "integer", "default": 100, "min": 1, "max": 1000000, "doc": "finished episodes in the logged return/cost window"},
     "checkpoint_every": {"type": "integer", "default": 1, "min": 1, "max": 100000000, "doc": "iterations between checkpoints"},
-    "trace_iterations": {"type": "integer_array", "default": [], "allow_empty": true, "min": 1, "max": 100000000, "doc": "iterations whose batch is written to traces/ as per-timestep metrics, masked by the episodes alive"}
+    "trace_iterations": {"type": "integer_array", "default": [], "allow_empty": true, "min": 1, "max": 100000000, "doc": "iterations whose batch is written to traces/ as per-timestep metrics, masked by the episodes alive"},
+    "keep_checkpoints": {"type": "integer_array", "default": [], "allow_empty": true, "min": 1, "max": 100000000, "doc": "iterations whose checkpoint is kept as checkpoint/iteration-K.bin besides the latest (eval --checkpoint K)"},
+    "eval_every": {"type": "integer", "default": 0, "min": 0, "max": 100000000, "doc": "iterations between deterministic evaluations logged as Eval/* (and after the last); 0: none"},
+    "eval_episodes": {"type": "integer", "default": 10, "min": 1, "max": 100000, "doc": "full episodes of each evaluation (eval_every)"}
   })json");
   return schema;
 }
@@ -62,12 +65,18 @@ HostConfig HostConfig::FromJson(const nlohmann::json& c, double env_cost_limit, 
   h.score_window = c.at("score_window");
   h.checkpoint_every = c.at("checkpoint_every");
   h.trace_iterations = c.at("trace_iterations").get<std::vector<int64_t>>();
-  for (int64_t k : h.trace_iterations) {
-    if (k > h.iterations) {
-      throw Error("host: trace_iterations has " + std::to_string(k) + ", beyond the run's " +
-                  std::to_string(h.iterations) + " iterations");
+  h.keep_checkpoints = c.at("keep_checkpoints").get<std::vector<int64_t>>();
+  for (const auto& [key, list] :
+       {std::pair{"trace_iterations", &h.trace_iterations}, std::pair{"keep_checkpoints", &h.keep_checkpoints}}) {
+    for (int64_t k : *list) {
+      if (k > h.iterations) {
+        throw Error(std::string("host: ") + key + " has " + std::to_string(k) + ", beyond the run's " +
+                    std::to_string(h.iterations) + " iterations");
+      }
     }
   }
+  h.eval_every = c.at("eval_every");
+  h.eval_episodes = c.at("eval_episodes");
   if (h.steps_per_iteration % h.num_envs != 0) {
     throw Error("host: steps_per_iteration (" + std::to_string(h.steps_per_iteration) +
                 ") must be a multiple of num_envs (" + std::to_string(h.num_envs) + ")");

@@ -39,6 +39,9 @@ struct HostConfig {
   int score_window;
   int checkpoint_every;
   std::vector<int64_t> trace_iterations;
+  std::vector<int64_t> keep_checkpoints;
+  int64_t eval_every;  // 0: no evaluation during training
+  int eval_episodes;
 
   // Reads a resolved host configuration; null cost keys take the environment's values.
   static HostConfig FromJson(const nlohmann::json& resolved, double env_cost_limit, double env_cost_gamma);

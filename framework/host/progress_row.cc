@@ -21,6 +21,25 @@ void AddWindow(nlohmann::ordered_json& row, const std::string& name, const std::
   row[name + "Max"] = *std::max_element(x.begin(), x.end());
 }
 
+// The Eval/* columns: the evaluation's means, null on an iteration without one.
+void AddEvaluation(nlohmann::ordered_json& row, const std::vector<EvalEpisode>& episodes, double seconds) {
+  std::vector<double> rets, costs, cost_sums, lens;
+  for (const EvalEpisode& e : episodes) {
+    rets.push_back(e.ret), costs.push_back(e.cost_return), cost_sums.push_back(e.cost_sum);
+    lens.push_back(static_cast<double>(e.length));
+  }
+  const auto mean_or_null = [&](const std::vector<double>& x) {
+    return x.empty() ? nlohmann::json(nullptr) : nlohmann::json(Mean(x));
+  };
+  row["Eval/EpRet"] = mean_or_null(rets);
+  row["Eval/EpRetStd"] = rets.empty() ? nlohmann::json(nullptr) : nlohmann::json(StdDev(rets, 0));
+  row["Eval/EpCost"] = mean_or_null(costs);
+  row["Eval/EpCostSum"] = mean_or_null(cost_sums);
+  row["Eval/EpLen"] = mean_or_null(lens);
+  row["Eval/Episodes"] = static_cast<int64_t>(episodes.size());
+  row["Time/Eval"] = seconds;
+}
+
 }  // namespace
 
 nlohmann::ordered_json ProgressRow(const RunCounters& counters, const IterationFigures& f) {
@@ -56,6 +75,7 @@ nlohmann::ordered_json ProgressRow(const RunCounters& counters, const IterationF
   const double steps = static_cast<double>(f.steps);
   row["Time/FPS"] = steps / std::max(f.rollout_s + f.update_s, 1e-9);
   row["Time/RolloutFPS"] = steps / std::max(f.rollout_s, 1e-9);
+  if (f.eval_columns) AddEvaluation(row, f.eval, f.eval_s);
   return row;
 }
 

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "critics.h"
+#include "evaluation.h"
 #include "run_counters.h"
 
 namespace srl::host {
@@ -24,6 +25,9 @@ struct IterationFigures {
   Critics::Losses critic_losses;
   nlohmann::json algo_stats;  // the plugin's statistics, logged as Algo/<key>
   double rollout_s = 0.0, update_s = 0.0, total_s = 0.0;
+  bool eval_columns = false;      // the run evaluates (eval_every): the row has Eval/* columns
+  std::vector<EvalEpisode> eval;  // this iteration's evaluation; empty when it had none
+  double eval_s = 0.0;
 };
 
 // The row after `counters` recorded the iteration `figures` describes.

@@ -14,10 +14,23 @@
 
 namespace srl::host {
 
+namespace {
+
+// "iteration-0010" and the extension
+std::string IterationFileName(int64_t iteration, const char* extension) {
+  char name[48];
+  std::snprintf(name, sizeof name, "iteration-%04lld%s", static_cast<long long>(iteration), extension);
+  return name;
+}
+
+}  // namespace
+
 std::filesystem::path RunPaths::trace(int64_t iteration) const {
-  char name[32];
-  std::snprintf(name, sizeof name, "iteration-%04lld.json", static_cast<long long>(iteration));
-  return traces_dir() / name;
+  return traces_dir() / IterationFileName(iteration, ".json");
+}
+
+std::filesystem::path RunPaths::kept_checkpoint(int64_t iteration) const {
+  return checkpoint_dir() / IterationFileName(iteration, ".bin");
 }
 
 std::filesystem::path DefaultRunDirectory(const std::filesystem::path& base, const std::string& env,

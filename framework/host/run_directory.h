@@ -21,6 +21,8 @@ struct RunPaths {
   std::filesystem::path traces_dir() const { return root / "traces"; }
   // traces/iteration-0010.json
   std::filesystem::path trace(int64_t iteration) const;
+  // checkpoint/iteration-0100.bin: the checkpoint kept after that iteration (keep_checkpoints)
+  std::filesystem::path kept_checkpoint(int64_t iteration) const;
 };
 
 // runs/<env>/<algo>/seed-<seed> under `base`.

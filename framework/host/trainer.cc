@@ -11,6 +11,7 @@
 #include "error.h"
 #include "framework/core/statistics.h"
 #include "machine.h"
+#include "policy_export.h"
 #include "run_files.h"
 #include "trace.h"
 
@@ -61,6 +62,7 @@ Trainer::Trainer(const RunSetup& setup, RunPaths paths)
       server_(policy_, policy_optimizer_, algo_rng_) {
   Rng policy_init = Rng::Stream(config_.seed, "policy_init");
   policy_.Initialize(policy_init);
+  if (config_.eval_every > 0) eval_env_ = std::make_unique<EnvInstance>(setup.env, setup.env_config);
 }
 
 RunConfigFile Trainer::ConfigRecord() const {
@@ -195,9 +197,25 @@ void Trainer::WriteTrace() const {
                       BuildTrace(rollout_, sampler_.metric_names(), steps_per_instance, iteration).dump() + "\n");
 }
 
+bool Trainer::EvaluatesIteration() const {
+  return config_.eval_every > 0 &&
+         (counters_.iteration % config_.eval_every == 0 || counters_.iteration == config_.iterations);
+}
+
+std::vector<EvalEpisode> Trainer::Evaluate() {
+  const exported::Policy policy = ExportPolicy(policy_, normalizer_, config_, sampler_.spec());
+  const std::vector<uint64_t> seeds = EpisodeSeeds(config_.seed, "evaluation_during_training",
+                                                   static_cast<uint64_t>(counters_.iteration), config_.eval_episodes);
+  return RunEpisodes(*eval_env_, MeanActor(policy), seeds, config_.cost_gamma);
+}
+
 void Trainer::CheckpointIfDue() {
-  if (counters_.iteration % config_.checkpoint_every == 0 || counters_.iteration == config_.iterations) {
-    WriteFileAtomically(paths_.checkpoint(), SealCheckpoint(SaveCheckpoint()));
+  const auto& kept = config_.keep_checkpoints;
+  const bool keep = std::find(kept.begin(), kept.end(), counters_.iteration) != kept.end();
+  if (counters_.iteration % config_.checkpoint_every == 0 || counters_.iteration == config_.iterations || keep) {
+    const std::string sealed = SealCheckpoint(SaveCheckpoint());
+    WriteFileAtomically(paths_.checkpoint(), sealed);
+    if (keep) WriteFileAtomically(paths_.kept_checkpoint(counters_.iteration), sealed);
   }
 }
 
@@ -226,6 +244,12 @@ void Trainer::Iterate() {
   counters_.Record(rollout_, cost_return, config_.cost_limit, config_.score_window, figures.rollout_s,
                    figures.update_s);
   if (trace) WriteTrace();
+  figures.eval_columns = config_.eval_every > 0;
+  if (EvaluatesIteration()) {
+    const auto t3 = Clock::now();
+    figures.eval = Evaluate();
+    figures.eval_s = Seconds(Clock::now() - t3);
+  }
 
   // the progress row, then the checkpoint that covers it
   figures.episodes_ended = static_cast<int64_t>(rollout_.episodes.size());
@@ -306,11 +330,15 @@ nlohmann::json Trainer::BindingDocument() const {
           {"env_config", setup_.env_config}};
 }
 
-void Trainer::CheckBinding(const std::string& recorded_text) const {
+void Trainer::CheckBinding(const std::string& recorded_text, const std::filesystem::path& file) const {
   const nlohmann::json recorded = nlohmann::json::parse(recorded_text, nullptr, /*allow_exceptions=*/false);
   const nlohmann::json now = BindingDocument();
   if (recorded == now) return;
   std::string differences;
+  const auto predates = [&](const std::string& section, const std::string& key, const nlohmann::json& value) {
+    return section == "host" && !recorded[section].contains(key) && HostSchema().contains(key) &&
+           HostSchema()[key]["default"] == value;
+  };
   if (recorded.is_object()) {
     for (const auto& [section, values] : now.items()) {
       if (!recorded.contains(section)) continue;
@@ -320,6 +348,7 @@ void Trainer::CheckBinding(const std::string& recorded_text) const {
         continue;
       }
       for (const auto& [key, value] : values.items()) {
+        if (predates(section, key, value)) continue;
         if (!recorded[section].contains(key) || recorded[section][key] != value) {
           differences += " " + section + "." + key + ": " + recorded[section].value(key, nlohmann::json()).dump() +
                          " -> " + value.dump() + ";";
@@ -327,10 +356,11 @@ void Trainer::CheckBinding(const std::string& recorded_text) const {
       }
     }
   }
-  throw Error("checkpoint '" + paths_.checkpoint().string() + "' was written for another configuration than '" +
-              paths_.config().string() + "' now gives (checkpoint -> config.json:" +
-              (differences.empty() ? std::string(" unreadable;") : differences) +
-              " a checkpoint of another run, or an edited config.json); the run cannot be continued exactly");
+  if (recorded.is_object() && differences.empty()) return;  // only keys it predates, at their defaults
+  throw Error(
+      "checkpoint '" + file.string() + "' was written for another configuration than '" + paths_.config().string() +
+      "' now gives (checkpoint -> config.json:" + (differences.empty() ? std::string(" unreadable;") : differences) +
+      " a checkpoint of another run, or an edited config.json); the run cannot be continued exactly");
 }
 
 std::string Trainer::SaveCheckpoint() {
@@ -345,14 +375,22 @@ std::string Trainer::SaveCheckpoint() {
   return saver.bytes();
 }
 
-void Trainer::LoadCheckpoint(const std::string& payload) {
+ProgressState Trainer::RestoreState(const std::string& payload, const std::filesystem::path& file) {
   CheckpointLoader loader(payload);
   ProgressState progress;
   std::string binding;
   TransferState(loader, progress, binding);
-  CheckBinding(binding);
-  if (!loader.at_end()) throw Error("checkpoint '" + paths_.checkpoint().string() + "' has trailing data");
-  log_ = std::make_unique<ProgressLog>(paths_.root, std::move(progress));
+  CheckBinding(binding, file);
+  if (!loader.at_end()) throw Error("checkpoint '" + file.string() + "' has trailing data");
+  return progress;
+}
+
+void Trainer::LoadCheckpoint(const std::string& payload) {
+  log_ = std::make_unique<ProgressLog>(paths_.root, RestoreState(payload, paths_.checkpoint()));
+}
+
+void Trainer::Inspect(const std::filesystem::path& checkpoint) {
+  RestoreState(UnsealCheckpoint(ReadFile(checkpoint), checkpoint.string()), checkpoint);
 }
 
 }  // namespace srl::host

@@ -12,6 +12,7 @@
 
 #include "algo_instance.h"
 #include "critics.h"
+#include "evaluation.h"
 #include "framework/core/adam.h"
 #include "framework/core/normalizer.h"
 #include "framework/core/policy.h"
@@ -56,6 +57,15 @@ class Trainer {
   // The progress row of the last iteration (empty before the first).
   const nlohmann::ordered_json& last_row() const { return last_row_; }
 
+  // Reads `checkpoint` (the run's latest, or one it kept) into the networks, statistics and
+  // counters, to use the trained policy: takes no lock and writes nothing, so the run may be
+  // training meanwhile. Throws Error if the file is not a complete checkpoint of this run.
+  void Inspect(const std::filesystem::path& checkpoint);
+  int64_t iteration() const { return counters_.iteration; }
+  const Policy<NetScalar>& policy() const { return policy_; }
+  const RunningNormalizer& normalizer() const { return normalizer_; }
+  const srl_env_spec& spec() const { return sampler_.spec(); }
+
   // Calls `archive(field)` for every field of the run's resumable state, in checkpoint
   // order: the one description that CheckpointSaver and CheckpointLoader both follow.
   // `progress` and `binding` are the progress files' record and the run's binding document,
@@ -87,15 +97,25 @@ class Trainer {
   UpdateOutcome Update(const BatchEstimates& estimates, double cost_return, double lr_scale);
   // traces/iteration-K.json of the batch just sampled.
   void WriteTrace() const;
-  // Writes the checkpoint every checkpoint_every iterations and after the last.
+  // Whether the iteration just completed is evaluated (every eval_every, and the last).
+  bool EvaluatesIteration() const;
+  // eval_episodes deterministic episodes of the current policy on the evaluation instance,
+  // seeded by the stream ("evaluation_during_training", iteration).
+  std::vector<EvalEpisode> Evaluate();
+  // Writes the checkpoint every checkpoint_every iterations, after the last, and at every
+  // iteration of keep_checkpoints (kept under its own name too).
   void CheckpointIfDue();
 
   std::string SaveCheckpoint();
+  // Reads a checkpoint's payload into the run's state; `file` names it in errors. Returns
+  // the progress files' record it holds.
+  ProgressState RestoreState(const std::string& payload, const std::filesystem::path& file);
   void LoadCheckpoint(const std::string& payload);
   // What binds a checkpoint to its run: the components and resolved configurations.
   nlohmann::json BindingDocument() const;
-  // Throws Error naming what differs when a checkpoint's binding is not this run's.
-  void CheckBinding(const std::string& recorded_text) const;
+  // Throws Error naming what differs when checkpoint `file`'s binding is not this run's. A
+  // host key the checkpoint predates is no difference while it has its default.
+  void CheckBinding(const std::string& recorded_text, const std::filesystem::path& file) const;
   // What config.json records of this run.
   RunConfigFile ConfigRecord() const;
   void WriteSummary() const;
@@ -112,7 +132,8 @@ class Trainer {
   RunningNormalizer normalizer_;
   Rng algo_rng_;
   PolicyServer<NetScalar> server_;
-  std::unique_ptr<RunLock> lock_;  // held from Start or Resume on
+  std::unique_ptr<EnvInstance> eval_env_;  // only with eval_every > 0
+  std::unique_ptr<RunLock> lock_;          // held from Start or Resume on
   std::unique_ptr<ProgressLog> log_;
   Rollout rollout_;
   RunCounters counters_;  // all in the checkpoint, with the networks, streams and last_row_

@@ -16,7 +16,7 @@ _safe_rl_bench() {
   command=
   for word in "${COMP_WORDS[@]:1:COMP_CWORD-1}"; do
     case "$word" in
-      train | list | describe | check | grid | leaderboard | tune) command=$word; break ;;
+      train | list | describe | check | eval | export | grid | leaderboard | tune) command=$word; break ;;
     esac
   done
   case "$prev" in
@@ -25,10 +25,12 @@ _safe_rl_bench() {
     --plugin-dir | --out | --resume) COMPREPLY=($(compgen -d -- "$cur")); return ;;
     --config | -o | --output) COMPREPLY=($(compgen -f -- "$cur")); return ;;
     --format) COMPREPLY=($(compgen -W "json md" -- "$cur")); return ;;
+    --mode) COMPREPLY=($(compgen -W "mean sample" -- "$cur")); return ;;
+    --checkpoint) COMPREPLY=($(compgen -W "latest" -- "$cur")); return ;;
   esac
   local options
   case "$command" in
-    "") options="train list describe check grid leaderboard tune --plugin-dir --version --help" ;;
+    "") options="train list describe check eval export grid leaderboard tune --plugin-dir --version --help" ;;
     train) options="--algo --env --seed --iterations --trace-iterations --set --config --out --resume --stop-after --help" ;;
     describe)
       options="--json --help host $(_safe_rl_bench_components algorithm) $(_safe_rl_bench_components environment)" ;;
@@ -37,10 +39,14 @@ _safe_rl_bench() {
     tune) options="--jobs --help" ;;
     list) options="--help" ;;
     check) options="--set --help" ;;
+    eval) options="--episodes --mode --seed --checkpoint --set --name --help" ;;
+    export) options="--out --checkpoint --help" ;;
   esac
   COMPREPLY=($(compgen -W "$options" -- "$cur"))
   if [[ ${#COMPREPLY[@]} -eq 0 && "$command" =~ ^(grid|tune|leaderboard|check)$ ]]; then
     COMPREPLY=($(compgen -f -- "$cur"))
+  elif [[ ${#COMPREPLY[@]} -eq 0 && "$command" =~ ^(eval|export)$ ]]; then
+    COMPREPLY=($(compgen -d -- "$cur"))
   fi
 }
 complete -F _safe_rl_bench safe-rl-bench

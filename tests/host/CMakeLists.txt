@@ -41,3 +41,12 @@ add_dependencies(bad_input_test safe-rl-bench srl_classic srl_ppo srl_focops srl
 srl_add_test(check_test SOURCES check_test.cc cli_runner.cc)
 add_dependencies(check_test srl_classic srl_mujoco srl_focops srl_cpo srl_pcpo srl_ppo srl_ppo_lagrangian
   srl_trpo_lagrangian test_unseeded_env test_forgetful_algo test_older_minor test_wrong_major test_bad_env)
+
+srl_add_test(exported_policy_test SOURCES exported_policy_test.cc LIBRARIES srl_host)
+
+# examples/run_policy built as a user would: srl/policy.h and the compiler alone
+add_executable(srl_run_policy ${PROJECT_SOURCE_DIR}/examples/run_policy/run_policy.cc)
+target_include_directories(srl_run_policy PRIVATE ${PROJECT_SOURCE_DIR}/framework/include)
+srl_add_test(eval_cli_test SOURCES eval_cli_test.cc cli_runner.cc LIBRARIES srl_host)
+target_compile_definitions(eval_cli_test PRIVATE SRL_RUN_POLICY_PATH="$<TARGET_FILE:srl_run_policy>")
+add_dependencies(eval_cli_test safe-rl-bench srl_classic srl_ppo srl_mujoco srl_run_policy)

@@ -3,7 +3,7 @@
 # the prefix (the installed binary must find its plugins relative to itself), builds the
 # two examples with find_package against that prefix alone and one of them again with
 # pkg-config and the compiler alone, loads them with --plugin-dir, trains a few iterations
-# and checks the run.
+# and checks the run, then exports its policy and runs it with examples/run_policy.
 #   usage: install_test.sh BUILD_DIR SOURCE_DIR
 set -euo pipefail
 build=$1
@@ -58,4 +58,17 @@ assert summary["iterations"] == 3 and len(rows) == 3, (summary["iterations"], le
 assert all(r["Algo/updates"] == i + 1 for i, r in enumerate(rows)), [r["Algo/updates"] for r in rows]
 assert rows[-1]["Metrics/EpisodesEnded"] >= 1 and rows[-1]["Metrics/EpLen"] == 200, rows[-1]
 PY
+
+# the trained policy outside the framework: exported, run by examples/run_policy built with
+# the installed headers and the compiler alone
+"$bin" --plugin-dir "$tmp/vpg/build" --plugin-dir "$tmp/point_circle/build" export "$run" --out "$tmp/policy.json" \
+  > "$tmp/export.log" 2>&1 || { cat "$tmp/export.log"; fail "exporting the run"; }
+g++ -std=c++20 -O2 -I "$prefix/include" -o "$tmp/run_policy" "$source/examples/run_policy/run_policy.cc" ||
+  fail "compiling examples/run_policy against the installed srl/policy.h"
+obs_size=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["observation"]["size"])' "$tmp/policy.json")
+actions=$(python3 -c 'import sys; n=int(sys.argv[1]); print(" ".join(["0.5"]*n)); print(" ".join(["-1"]*n))' "$obs_size" |
+  "$tmp/run_policy" "$tmp/policy.json") || fail "run_policy failed"
+[ "$(echo "$actions" | wc -l)" -eq 2 ] && [ "$(echo "$actions" | head -1 | wc -w)" -eq 2 ] ||
+  fail "run_policy printed: $actions"
+
 echo "install test: passed (prefix $prefix)"
