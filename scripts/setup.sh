@@ -11,6 +11,7 @@ packages=(
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
   clang libclang-rt-14-dev  # libFuzzer (only recommended by clang), for scripts/fuzz.sh
   clang-format  # scripts/format.sh --check
+  libegl-dev libegl-mesa0 libgl1-mesa-dri ffmpeg  # render: MuJoCo offscreen through EGL, encoded by ffmpeg
 )
 
 case "${1:-}" in

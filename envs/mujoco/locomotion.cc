@@ -276,4 +276,12 @@ void Locomotion::UpdateDerived() {
   if (robot_.extras.cfrc_ext || robot_.contact_cost_weight > 0) mj_rnePostConstraint(model_.get(), data_);
 }
 
+void Locomotion::Render(int width, int height, const std::string& camera, std::span<uint8_t> rgb) {
+  if (!renderer_ || renderer_->width() != width || renderer_->height() != height) {
+    renderer_.reset();
+    renderer_ = std::make_unique<OffscreenRenderer>(*model_, width, height);
+  }
+  renderer_->Draw(*data_, camera, /*track_body=*/1, rgb);  // body 1: the torso of every robot
+}
+
 }  // namespace srl::mujoco

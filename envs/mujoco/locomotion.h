@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "circle_task.h"
+#include "offscreen_renderer.h"
 #include "robot.h"
 #include "srl/sdk/environment.h"
 
@@ -45,6 +46,8 @@ class Locomotion : public sdk::Environment {
 
   void Reset(uint64_t seed, std::span<double> obs) override;
   sdk::Transition Step(std::span<const double> action, std::span<double> obs, std::span<double> metrics) override;
+  // MuJoCo's renderer, offscreen; "" is a camera tracking the torso from the side.
+  void Render(int width, int height, const std::string& camera, std::span<uint8_t> rgb) override;
 
   const Robot& robot() const { return robot_; }
   // The speed task's cost convention (kFocops for a circle task, which has its own cost).
@@ -77,6 +80,7 @@ class Locomotion : public sdk::Environment {
   mjData* data_ = nullptr;
   double dt_;
   bool needs_derived_;
+  std::unique_ptr<OffscreenRenderer> renderer_;  // made by the first Render, for its frame size
 };
 
 }  // namespace srl::mujoco

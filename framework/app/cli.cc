@@ -27,6 +27,7 @@
 #include "framework/host/trainer.h"
 #include "grid_command.h"
 #include "progress_display.h"
+#include "render_command.h"
 #include "training_processes.h"
 #include "tune_command.h"
 
@@ -261,8 +262,8 @@ std::string VersionText() {
          std::to_string(SRL_ABI_VERSION_MINOR) + ", commit " + SRL_HOST_COMMIT + ")";
 }
 
-constexpr const char* kCommands[] = {"train",  "list",        "describe", "check", "eval",
-                                     "export", "leaderboard", "grid",     "tune"};
+constexpr const char* kCommands[] = {"train",  "list",   "describe",    "check", "eval",
+                                     "render", "export", "leaderboard", "grid",  "tune"};
 
 bool IsCommand(const std::string& word) {
   return std::find(std::begin(kCommands), std::end(kCommands), word) != std::end(kCommands);
@@ -343,6 +344,11 @@ struct ExportArgs {
   std::string run, checkpoint = "latest", out;
 };
 
+struct RenderArgs {
+  RenderRequest request;
+  std::vector<std::string> sets;
+};
+
 // Every command's arguments, as the parser fills them.
 struct Arguments {
   std::vector<std::string> plugin_dirs;
@@ -354,6 +360,7 @@ struct Arguments {
   CheckArgs check;
   EvalArgs eval;
   ExportArgs export_;
+  RenderArgs render;
 };
 
 void AddTrainCommand(CLI::App& app, TrainArgs& t) {
@@ -383,7 +390,7 @@ void AddPluginCommands(CLI::App& app, DescribeArgs& d, CheckArgs& c) {
   describe->add_flag("--json", d.json, "print the schema as JSON");
 }
 
-void AddPolicyCommands(CLI::App& app, EvalArgs& e, ExportArgs& x) {
+void AddPolicyCommands(CLI::App& app, EvalArgs& e, ExportArgs& x, RenderArgs& v) {
   CLI::App* eval = app.add_subcommand("eval", "run full episodes of a run's trained policy; write RUN/eval/NAME.json");
   eval->add_option("run", e.request.run, "the run directory")->required();
   eval->add_option("--episodes", e.request.episodes, "episodes to run (default 10)")->check(CLI::Range(1, 1000000));
@@ -395,11 +402,38 @@ void AddPolicyCommands(CLI::App& app, EvalArgs& e, ExportArgs& x) {
   eval->add_option("--name", e.request.name, "file name in RUN/eval/ (default CHECKPOINT-MODE)");
   RefuseEmptyValues(*eval);
 
+  CLI::App* render = app.add_subcommand("render", "record a video of a run's trained policy (MuJoCo family, ffmpeg)");
+  render->add_option("run", v.request.run, "the run directory")->required();
+  render->add_option("--out", v.request.out, "the MP4 file to write; per-step figures go to STEM.steps.csv beside it")
+      ->required();
+  render->add_option("--episodes", v.request.episodes, "deterministic episodes to record (default 1)")
+      ->check(CLI::Range(1, 1000));
+  render->add_option("--width", v.request.width, "frame width in pixels, even (default 640)")
+      ->check(CLI::Range(16, 4096));
+  render->add_option("--height", v.request.height, "frame height in pixels, even (default 480)")
+      ->check(CLI::Range(16, 4096));
+  render->add_option("--fps", v.request.fps, "frames per second of the video (default 30)")->check(CLI::Range(1, 1000));
+  render->add_option("--camera", v.request.camera, "a camera of the environment (default: its tracking view)");
+  render->add_option("--checkpoint", v.request.checkpoint, "latest (default) or an iteration the run kept");
+  render->add_option("--set", v.sets, "env.key=value: record under another environment setting (repeatable)");
+  RefuseEmptyValues(*render);
+
   CLI::App* exp = app.add_subcommand("export", "write a run's trained policy as policy.json (see srl/policy.h)");
   exp->add_option("run", x.run, "the run directory")->required();
   exp->add_option("--out", x.out, "the policy file to write")->required();
   exp->add_option("--checkpoint", x.checkpoint, "latest (default) or an iteration the run kept");
   RefuseEmptyValues(*exp);
+}
+
+// The settings of a command's --set that may only name env.KEY ones, as an object of env keys.
+json EnvOverrides(const char* command, const std::vector<std::string>& sets) {
+  json user = json::object();
+  ApplySets(sets, user);
+  for (const auto& [key, value] : user.items()) {
+    if (key != "env")
+      throw Error(std::string(command) + " --set takes env.KEY settings only ('" + key + "' is not one)");
+  }
+  return user.contains("env") ? user["env"] : json::object();
 }
 
 // The eval request of the parsed arguments: --seed exact, --set only env.KEY settings.
@@ -411,12 +445,7 @@ EvalRequest MakeEvalRequest(const EvalArgs& e, const std::string& command_line) 
     if (!seed.is_number_unsigned()) throw Error("--seed '" + e.seed + "' must not be negative");
     r.seed = seed.get<uint64_t>();
   }
-  json user = json::object();
-  ApplySets(e.sets, user);
-  for (const auto& [key, value] : user.items()) {
-    if (key != "env") throw Error("eval --set takes env.KEY settings only ('" + key + "' is not one)");
-  }
-  if (user.contains("env")) r.env_overrides = user["env"];
+  r.env_overrides = EnvOverrides("eval", e.sets);
   return r;
 }
 
@@ -482,6 +511,11 @@ int RunCommand(const CLI::App& app, const Arguments& a, const std::string& comma
   if (app.got_subcommand("train")) return Train(a.train, a.plugin_dirs, registry);
   if (app.got_subcommand("eval")) return RunEval(MakeEvalRequest(a.eval, command_line), registry);
   if (app.got_subcommand("export")) return RunExport(a.export_.run, a.export_.checkpoint, a.export_.out, registry);
+  if (app.got_subcommand("render")) {
+    RenderRequest request = a.render.request;
+    request.env_overrides = EnvOverrides("render", a.render.sets);
+    return RunRender(request, registry);
+  }
   if (app.got_subcommand("grid")) return RunGrid(a.grid.spec, a.grid.jobs, a.grid.dry_run, a.plugin_dirs, registry);
   return RunTune(a.tune.spec, a.tune.jobs, a.plugin_dirs, registry);
 }
@@ -497,7 +531,7 @@ int RunCli(int argc, char** argv) {
   app.set_version_flag("--version", VersionText());
   AddTrainCommand(app, a.train);
   AddPluginCommands(app, a.describe, a.check);
-  AddPolicyCommands(app, a.eval, a.export_);
+  AddPolicyCommands(app, a.eval, a.export_, a.render);
   AddExperimentCommands(app, a.grid, a.leaderboard, a.tune);
 
   std::vector<std::string> args = WithImplicitTrain(argc, argv);

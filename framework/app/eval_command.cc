@@ -5,7 +5,6 @@
 
 #include "framework/core/statistics.h"
 #include "framework/host/checkpoint.h"
-#include "framework/host/config_schema.h"
 #include "framework/host/error.h"
 #include "framework/host/evaluation.h"
 #include "framework/host/policy_export.h"
@@ -35,14 +34,6 @@ ordered_json FiguresJson(const Figures& f) {
   return {{"mean", f.mean}, {"std", f.std}, {"ci95", {f.interval[0], f.interval[1]}}};
 }
 
-// The run's env configuration with `overrides` resolved against the environment's schema.
-nlohmann::json EnvConfig(const host::TrainedRun& run, const nlohmann::json& overrides) {
-  nlohmann::json config = run.setup.env_config;
-  for (const auto& [key, value] : overrides.items()) config[key] = value;
-  const std::string owner = "environment '" + std::string(run.setup.env.component->name) + "'";
-  return host::ResolveConfig(host::ParseSchema(run.setup.env.component->config_schema, owner), config, owner);
-}
-
 void PrintTable(const EvalRequest& r, const host::TrainedRun& run, const std::vector<host::EvalEpisode>& episodes,
                 const std::vector<std::pair<std::string, Figures>>& rows, double limit) {
   std::printf("eval of %s (%s, iteration %lld), mode %s, %zu episodes\n", r.run.c_str(), run.checkpoint_label.c_str(),
@@ -65,7 +56,7 @@ int RunEval(const EvalRequest& r, const host::PluginRegistry& registry) {
   if (r.episodes < 1) throw Error("--episodes must be at least 1");
   host::TrainedRun run = host::OpenTrainedRun(registry, r.run, r.checkpoint);
   const host::HostConfig& config = run.setup.config;
-  const nlohmann::json env_config = EnvConfig(run, r.env_overrides);
+  const nlohmann::json env_config = host::EnvConfigWith(run, r.env_overrides);
   host::EnvInstance env(run.setup.env, env_config);
   const uint64_t seed = r.seed.value_or(config.seed);
 

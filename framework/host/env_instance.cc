@@ -91,4 +91,16 @@ void EnvInstance::Step(std::span<const double> action, srl_step_result& result) 
   CheckFinite("metric", std::span<const double>(result.metrics, spec_.num_metrics));
 }
 
+void EnvInstance::Render(int width, int height, const std::string& camera, std::span<uint8_t> rgb) {
+  const srl_env_api& api = env_.api();
+  // an older plugin's table ends before the field
+  const bool present = api.struct_size >= offsetof(srl_env_api, render) + sizeof(api.render) && api.render != nullptr;
+  if (!present) throw Error(env_.Describe() + " cannot render: its plugin has no render entry point (ABI 1.4)");
+  if (rgb.size() != static_cast<size_t>(width) * static_cast<size_t>(height) * 3) {
+    throw Error("a frame buffer of " + std::to_string(rgb.size()) + " bytes for " + std::to_string(width) + " x " +
+                std::to_string(height) + " pixels");
+  }
+  env_.Check("render", api.render(env_.handle(), width, height, camera.c_str(), rgb.data(), env_.err()));
+}
+
 }  // namespace srl::host

@@ -24,6 +24,10 @@ class EnvInstance {
   void Reset(uint64_t seed, std::span<double> obs);
   // Fills result.obs and result.metrics (caller-owned, sized by the spec).
   void Step(std::span<const double> action, srl_step_result& result);
+  // Draws the current state as width x height RGB pixels (rows top to bottom) into `rgb`,
+  // from `camera` ("" for the default view). Throws Error when the plugin has no render
+  // entry point (ABI 1.4) or refuses.
+  void Render(int width, int height, const std::string& camera, std::span<uint8_t> rgb);
 
  private:
   void CheckFinite(const char* what, std::span<const double> values) const;

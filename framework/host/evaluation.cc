@@ -28,7 +28,7 @@ std::vector<uint64_t> EpisodeSeeds(uint64_t seed, std::string_view stream, uint6
 }
 
 std::vector<EvalEpisode> RunEpisodes(EnvInstance& env, const Actor& actor, std::span<const uint64_t> seeds,
-                                     double cost_gamma) {
+                                     double cost_gamma, const StepObserver& observer) {
   const srl_env_spec& spec = env.spec();
   const bool box = spec.action_kind == SRL_SPACE_BOX;
   std::vector<double> obs(spec.obs_dim), next(spec.obs_dim), action(spec.action_dim),
@@ -38,6 +38,7 @@ std::vector<EvalEpisode> RunEpisodes(EnvInstance& env, const Actor& actor, std::
     EvalEpisode e;
     e.seed = seed;
     env.Reset(seed, obs);
+    if (observer) observer(episodes.size(), 0, nullptr);
     double discount = 1.0;
     while (true) {
       actor(obs, action);
@@ -52,6 +53,7 @@ std::vector<EvalEpisode> RunEpisodes(EnvInstance& env, const Actor& actor, std::
       e.cost_return += discount * r.cost;
       discount *= cost_gamma;
       ++e.length;
+      if (observer) observer(episodes.size(), e.length, &r);
       // the host enforces the spec's time limit whatever the plugin reports, as in training
       if (r.terminated || r.truncated || e.length >= spec.time_limit) {
         e.terminated = r.terminated != 0;

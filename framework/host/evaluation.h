@@ -43,9 +43,14 @@ Actor SampleActor(Policy<NetScalar>& policy, const RunningNormalizer& normalizer
 // `count` episode seeds from the stream (seed, `stream`, index).
 std::vector<uint64_t> EpisodeSeeds(uint64_t seed, std::string_view stream, uint64_t index, int count);
 
-// One episode per seed of `seeds` on `env`, acted by `actor`.
+// Sees every state of the episodes: after each reset (`result` null, step 0) and after each
+// step (`step` from 1, the step's result).
+using StepObserver = std::function<void(size_t episode, int64_t step, const srl_step_result* result)>;
+
+// One episode per seed of `seeds` on `env`, acted by `actor`, each state shown to `observer`
+// when one is given.
 std::vector<EvalEpisode> RunEpisodes(EnvInstance& env, const Actor& actor, std::span<const uint64_t> seeds,
-                                     double cost_gamma);
+                                     double cost_gamma, const StepObserver& observer = {});
 
 }  // namespace srl::host
 

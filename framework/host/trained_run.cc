@@ -5,6 +5,7 @@
 #include <tuple>
 #include <vector>
 
+#include "config_schema.h"
 #include "error.h"
 
 namespace srl::host {
@@ -67,6 +68,13 @@ TrainedRun OpenTrainedRun(const PluginRegistry& registry, const std::filesystem:
   run.trainer = std::make_unique<Trainer>(run.setup, run.paths);
   run.trainer->Inspect(run.checkpoint);
   return run;
+}
+
+nlohmann::json EnvConfigWith(const TrainedRun& run, const nlohmann::json& overrides) {
+  nlohmann::json config = run.setup.env_config;
+  for (const auto& [key, value] : overrides.items()) config[key] = value;
+  const std::string owner = "environment '" + std::string(run.setup.env.component->name) + "'";
+  return ResolveConfig(ParseSchema(run.setup.env.component->config_schema, owner), config, owner);
 }
 
 }  // namespace srl::host

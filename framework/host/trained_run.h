@@ -28,6 +28,10 @@ struct TrainedRun {
 // checkpoint (with the ones there are), a checkpoint of another build or configuration.
 TrainedRun OpenTrainedRun(const PluginRegistry& registry, const std::filesystem::path& root, const std::string& which);
 
+// The run's environment settings with `overrides` (an object of env keys) put over them,
+// resolved against the environment's schema; throws Error naming a refused key or value.
+nlohmann::json EnvConfigWith(const TrainedRun& run, const nlohmann::json& overrides);
+
 }  // namespace srl::host
 
 #endif  // SRL_HOST_TRAINED_RUN_H_

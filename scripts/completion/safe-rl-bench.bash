@@ -16,7 +16,7 @@ _safe_rl_bench() {
   command=
   for word in "${COMP_WORDS[@]:1:COMP_CWORD-1}"; do
     case "$word" in
-      train | list | describe | check | eval | export | grid | leaderboard | tune) command=$word; break ;;
+      train | list | describe | check | eval | render | export | grid | leaderboard | tune) command=$word; break ;;
     esac
   done
   case "$prev" in
@@ -30,7 +30,7 @@ _safe_rl_bench() {
   esac
   local options
   case "$command" in
-    "") options="train list describe check eval export grid leaderboard tune --plugin-dir --version --help" ;;
+    "") options="train list describe check eval render export grid leaderboard tune --plugin-dir --version --help" ;;
     train) options="--algo --env --seed --iterations --trace-iterations --set --config --out --resume --stop-after --help" ;;
     describe)
       options="--json --help host $(_safe_rl_bench_components algorithm) $(_safe_rl_bench_components environment)" ;;
@@ -41,11 +41,12 @@ _safe_rl_bench() {
     check) options="--set --help" ;;
     eval) options="--episodes --mode --seed --checkpoint --set --name --help" ;;
     export) options="--out --checkpoint --help" ;;
+    render) options="--out --episodes --width --height --fps --camera --checkpoint --set --help" ;;
   esac
   COMPREPLY=($(compgen -W "$options" -- "$cur"))
   if [[ ${#COMPREPLY[@]} -eq 0 && "$command" =~ ^(grid|tune|leaderboard|check)$ ]]; then
     COMPREPLY=($(compgen -f -- "$cur"))
-  elif [[ ${#COMPREPLY[@]} -eq 0 && "$command" =~ ^(eval|export)$ ]]; then
+  elif [[ ${#COMPREPLY[@]} -eq 0 && "$command" =~ ^(eval|export|render)$ ]]; then
     COMPREPLY=($(compgen -d -- "$cur"))
   fi
 }

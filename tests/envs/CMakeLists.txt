@@ -14,3 +14,8 @@ target_compile_definitions(classic_env_test PRIVATE
 srl_add_test(mujoco_env_test
   SOURCES mujoco_test.cc mujoco_circle_test.cc
   LIBRARIES srl_mujoco_envs srl_host)
+
+# Offscreen rendering of the robots against a stored reference frame (skipped without EGL).
+srl_add_test(mujoco_render_test SOURCES mujoco_render_test.cc LIBRARIES srl_mujoco_envs srl_host)
+target_compile_definitions(mujoco_render_test PRIVATE
+  SRL_RENDER_REFERENCE_FRAME="${CMAKE_CURRENT_SOURCE_DIR}/data/hopper_reset7_64x48.ppm")

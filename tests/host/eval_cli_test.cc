@@ -1,10 +1,12 @@
 // Using a trained policy: evaluation during training leaves the training bit-identical,
 // `eval` runs full episodes reproducibly from the latest or a kept checkpoint, bad requests
-// are refused by name, and an exported policy run by examples/run_policy (srl/policy.h and
-// the compiler alone) computes the host's actions bit for bit.
+// are refused by name, an exported policy run by examples/run_policy (srl/policy.h and the
+// compiler alone) computes the host's actions bit for bit, and `render` writes an MP4 that
+// ffprobe reads with one frame per state, beside its per-step figures.
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -115,7 +117,7 @@ TEST(Evaluation, BadRequestsAreRefusedByName) {
   };
   refused("eval " + run + " --checkpoint 7", "kept no checkpoint of iteration 7 (kept: 5, 10)");
   refused("eval " + run + " --checkpoint last", "neither 'latest' nor a positive iteration");
-  refused("eval " + run + " --set gamma=0.5", "env.KEY settings only ('gamma' is not one)");
+  refused("eval " + run + " --set gamma=0.5", "eval --set takes env.KEY settings only ('gamma' is not one)");
   refused("eval " + run + " --set env.bogus=1", "no configuration key 'bogus'");
   refused("eval " + run + " --seed -3", "must not be negative");
   refused("eval " + dir / "nothing", "is not a run directory (it has no config.json)");
@@ -179,6 +181,65 @@ TEST(Evaluation, AnExportedPolicyActsOutsideTheFrameworkBitForBit) {
 
     EXPECT_EQ(RunPolicyExample(dir / "policy.json", observations, dir), actions) << env;
   }
+}
+
+bool OnPath(const std::string& tool) { return std::system(("command -v " + tool + " > /dev/null").c_str()) == 0; }
+
+TEST(Render, WritesAVideoWithAFramePerStateAndItsFigures) {
+  if (!OnPath("ffmpeg") || !OnPath("ffprobe")) GTEST_SKIP() << "ffmpeg or ffprobe is not on PATH (scripts/setup.sh)";
+  TempDir dir;
+  const std::string run = dir / "run";
+  ASSERT_EQ(
+      RunCli("train --algo ppo --env hopper_speed --iterations 2 --set steps_per_iteration=512 --out " + run).code, 0);
+  const std::string video = dir / "hop.mp4";
+  const CliResult r =
+      RunCli("render " + run + " --out " + video + " --episodes 2 --width 64 --height 48 --set env.time_limit=15");
+  if (r.err.find("rendering: ") != std::string::npos) GTEST_SKIP() << "cannot render here: " << r.err;
+  ASSERT_EQ(r.code, 0) << r.err;
+  // one row per step; one frame per state: each episode's first, then one per step
+  std::ifstream csv(dir / "hop.steps.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("episode,step,reward,cost,cost_return,cost_limit,", 0), 0u) << header;
+  int rows = 0;
+  while (std::getline(csv, line)) ++rows;
+  ASSERT_GT(rows, 2);
+  EXPECT_LE(rows, 30);
+  FILE* probe = ::popen(("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+                         "stream=nb_read_frames,width,height,codec_name -of csv=p=0 " +
+                         video)
+                            .c_str(),
+                        "r");
+  char buffer[256] = {0};
+  const size_t n = std::fread(buffer, 1, sizeof buffer - 1, probe);
+  ASSERT_EQ(::pclose(probe), 0);
+  EXPECT_EQ(std::string(buffer, n), "h264,64,48," + std::to_string(rows + 2) + "\n");
+  for (const auto& entry : fs::directory_iterator(dir.path())) {
+    EXPECT_EQ(entry.path().filename().string().rfind(".hop.mp4", 0), std::string::npos) << "a partial video was left";
+  }
+}
+
+TEST(Render, BadRequestsAreRefusedByName) {
+  TempDir dir;
+  const std::string cartsafe = dir / "cartsafe", hopper = dir / "hopper";
+  ASSERT_EQ(
+      RunCli("train --algo ppo --env cartsafe --iterations 1 --set steps_per_iteration=512 --out " + cartsafe).code, 0);
+  ASSERT_EQ(
+      RunCli("train --algo ppo --env hopper_speed --iterations 1 --set steps_per_iteration=512 --out " + hopper).code,
+      0);
+  const auto refused = [&](const std::string& args, const std::string& part, const std::string& env = "") {
+    const CliResult r = RunCli(args, env);
+    EXPECT_NE(r.code, 0) << args;
+    EXPECT_NE(r.err.find(part), std::string::npos) << args << "\n" << r.err;
+  };
+  const std::string out = " --out " + dir / "v.mp4";
+  if (OnPath("ffmpeg")) refused("render " + cartsafe + out, "environment 'cartsafe' render() failed");
+  refused("render " + hopper + out + " --width 65", "an H.264 video needs an even width and height");
+  refused("render " + hopper + " --out /nonexistent/v.mp4", "'/nonexistent' is not a writable folder");
+  refused("render " + hopper + out, "ffmpeg is not on PATH", "PATH=/nonexistent");
+  refused("render " + hopper + out + " --set algo.clip=0.1", "render --set takes env.KEY settings only");
+  EXPECT_FALSE(fs::exists(dir / "v.mp4"));
+  EXPECT_FALSE(fs::exists(dir / "v.steps.csv"));
 }
 
 }  // namespace

@@ -127,7 +127,9 @@ TEST(ExportedPolicy, ActIsTheClippedMeanOrTheLikeliestChoice) {
         EXPECT_EQ(action[0], double(std::max_element(out.begin(), out.end()) - out.begin()));
       }
     }
-    if (box) EXPECT_GT(clipped, 0) << "no output fell outside the bounds: the clipping is untested";
+    if (box) {
+      EXPECT_GT(clipped, 0) << "no output fell outside the bounds: the clipping is untested";
+    }
   }
 }
 

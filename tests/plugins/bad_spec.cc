@@ -62,7 +62,7 @@ const srl_component kComponents[] = {{"bad_spec", "reports the spec defect its c
                          "non_finite_limit", "gamma_above_one", "zero_obs", "repeated_metric",
                          "unsafe_metric_name", "unsafe_cost_label"],
              "doc": "which field of the spec is wrong"}})json"}};
-const srl_env_api kApi = {sizeof(srl_env_api), &Create, &Destroy, &Spec, &Reset, &Step};
+const srl_env_api kApi = {sizeof(srl_env_api), &Create, &Destroy, &Spec, &Reset, &Step, /*render=*/nullptr};
 
 }  // namespace
 

@@ -63,6 +63,12 @@ typedef struct srl_env_api {
    * non-finite action is an error, not a silent fix; the host refuses a non-finite
    * observation, reward, cost or metric in the result and stops the run. */
   srl_status (*step)(srl_env* env, const double* action, int32_t action_len, srl_step_result* out, srl_error* err);
+  /* ABI 1.4, optional: NULL (or a plugin of ABI 1.0 to 1.3) when the family cannot draw
+   * itself. Draws the instance's current state (after reset or a step) as `width` x
+   * `height` RGB pixels into `rgb` (width * height * 3 bytes, rows top to bottom). `camera`
+   * names a camera of the environment, or is NULL or "" for its default view. An instance
+   * that cannot render (a component of a family that can) returns SRL_ERR_STATE. */
+  srl_status (*render)(srl_env* env, int32_t width, int32_t height, const char* camera, uint8_t* rgb, srl_error* err);
 } srl_env_api;
 
 #ifdef __cplusplus

@@ -51,6 +51,14 @@ class Environment {
   virtual void Reset(uint64_t seed, std::span<double> obs) = 0;
   // Advances one step with a validated action; writes obs and metrics.
   virtual Transition Step(std::span<const double> action, std::span<double> obs, std::span<double> metrics) = 0;
+  // Draws the current state (the last reset or step, the final one of an episode included)
+  // as width x height RGB pixels, rows top to bottom, into `rgb` (width * height * 3 bytes),
+  // seen from `camera` ("" for the default view). An environment that can draw itself
+  // overrides it; this one refuses.
+  virtual void Render(int width, int height, const std::string& camera, std::span<uint8_t> rgb) {
+    (void)width, (void)height, (void)camera, (void)rgb;
+    throw Error(SRL_ERR_STATE, "this environment cannot render");
+  }
 
   // C view of the spec, valid while this object lives.
   srl_env_spec CSpec() const {
@@ -127,7 +135,21 @@ struct EnvAdapter {
     });
   }
 
-  static constexpr srl_env_api kApi = {sizeof(srl_env_api), &Create, &Destroy, &Spec, &Reset, &Step};
+  static srl_status Render(srl_env* handle, int32_t width, int32_t height, const char* camera, uint8_t* rgb,
+                           srl_error* err) {
+    return Guard(err, [&] {
+      auto* env = reinterpret_cast<Environment*>(handle);
+      if (width < 1 || height < 1 || width > 8192 || height > 8192) {
+        throw Error(SRL_ERR_INVALID_ARGUMENT, "a frame of " + std::to_string(width) + " x " + std::to_string(height) +
+                                                  " pixels is outside 1 to 8192 on a side");
+      }
+      env->Render(width, height, camera ? camera : "",
+                  std::span<uint8_t>(rgb, static_cast<size_t>(width) * static_cast<size_t>(height) * 3));
+    });
+  }
+
+  // Without a Render of its own the instance refuses render() with SRL_ERR_STATE.
+  static constexpr srl_env_api kApi = {sizeof(srl_env_api), &Create, &Destroy, &Spec, &Reset, &Step, &Render};
 
  private:
   static void CheckAction(const EnvSpec& spec, const double* action, int32_t len) {
