@@ -133,8 +133,9 @@ void OffscreenRenderer::Draw(const mjData& data, const std::string& camera, int 
   mjvCamera view;
   mjv_defaultCamera(&view);
   if (camera.empty()) {
-    view.type = mjCAMERA_TRACKING;
-    view.trackbodyid = track_body;
+    // a free camera aimed at the body in every frame (lookat below, once the state is
+    // forwarded): MuJoCo's tracking camera smooths its motion and lags a fast robot
+    view.type = mjCAMERA_FREE;
     view.distance = 4.0;  // the whole of every built-in robot, with the floor around it
     view.elevation = -20;
     view.azimuth = 90;  // from the side: the robots move along +x
@@ -157,6 +158,7 @@ void OffscreenRenderer::Draw(const mjData& data, const std::string& camera, int 
   // a copy of the state with its derived quantities, so that drawing never changes the caller's
   mj_copyData(scratch_, model_, &data);
   mj_forward(model_, scratch_);
+  if (camera.empty()) std::copy_n(scratch_->xpos + 3 * track_body, 3, view.lookat);
   mjv_updateScene(model_, scratch_, &option_, nullptr, &view, mjCAT_ALL, &scene_);
   if (camera.empty()) AddFloorMarks(scene_, scratch_->xpos[3 * track_body]);
   const mjrRect viewport{0, 0, width_, height_};

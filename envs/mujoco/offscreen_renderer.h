@@ -26,7 +26,7 @@ class OffscreenRenderer {
   int height() const { return height_; }
 
   // Draws `data` into `rgb` (width * height * 3 bytes, rows top to bottom) from the model's
-  // camera `camera`, or for "" a camera that tracks body `track_body` from behind and above.
+  // camera `camera`, or for "" a camera aimed at body `track_body` from the side, slightly above.
   // Throws sdk::Error for an unknown camera, naming the model's cameras.
   void Draw(const mjData& data, const std::string& camera, int track_body, std::span<uint8_t> rgb);
 
