@@ -149,6 +149,7 @@ def load_run(d, corrupt, warnings):
         info["rows_logged"] = n
         info["iterations_planned"] = cfg.get("host", {}).get("iterations")
         info["reason"] = "no summary.json"
+        info["config"] = cfg  # for plots of runs in progress
         return "incomplete", info
 
     try:

@@ -127,10 +127,20 @@ def report(incomplete=(), corrupt=(), skipped=(), warnings=()):
               % (it["dir"], it.get("rows_logged"), it.get("iterations_planned")), file=sys.stderr)
 
 
-def load_finished_runs(paths):
-    """Finished runs under `paths` (aggregate_runs.load_runs), the rest reported on stderr."""
+def load_finished_runs(paths, include_unfinished=False):
+    """Finished runs under `paths` (aggregate_runs.load_runs), the rest reported on stderr.
+    With `include_unfinished`, runs still in progress (or stopped) that logged a row are
+    returned too, marked "unfinished", their curves as far as progress.jsonl goes."""
     runs, incomplete, corrupt, skipped, warnings = agg.load_runs(paths)
-    report(incomplete, corrupt, skipped, warnings)
+    left_out = incomplete
+    if include_unfinished:
+        started = [dict(it, unfinished=True) for it in incomplete if it.get("rows_logged")]
+        for it in started:
+            print("unfinished (plotted to its last row): %s (%s of %s iterations)"
+                  % (it["dir"], it["rows_logged"], it.get("iterations_planned")), file=sys.stderr)
+        runs = runs + started
+        left_out = [it for it in incomplete if not it.get("rows_logged")]
+    report(left_out, corrupt, skipped, warnings)
     return runs
 
 

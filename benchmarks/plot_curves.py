@@ -1,13 +1,16 @@
 #!/usr/bin/env python3
-"""Learning curves of finished safe-rl-bench runs, one figure per (env, cost convention, cost limit).
+"""Learning curves of safe-rl-bench runs, one figure per (env, cost convention, cost limit).
 
 usage: python3 benchmarks/plot_curves.py RUNS... --out DIR [--band minmax|std]
                                          [--x iterations|samples] [--cost-ymax Y]
+                                         [--include-unfinished]
 
 RUNS are run directories or folders searched recursively, exactly as for
 benchmarks/aggregate_runs.py (whose loader this script uses: only finished runs, i.e. with
 summary.json, are plotted; unfinished ones and corrupt progress lines are reported on stderr
-and left out). Runs are grouped by env name, cost convention (config.json env.config.cost,
+and left out). --include-unfinished plots runs in progress too, each to its last logged
+iteration (the mean and band at an iteration are over the seeds that reached it; the
+subtitle counts the unfinished runs), so a grid can be watched while it runs. Runs are grouped by env name, cost convention (config.json env.config.cost,
 e.g. "focops" or "indicator"; absent for the classic envs) and resolved cost limit. Per
 group it writes <env>-<limit>.png/.svg (classic envs) or <env>-<convention>-<limit>.png/.svg,
 with "-samples" appended under --x samples, holding two panels: Metrics/EpRet (window mean
@@ -207,7 +210,10 @@ def plot_group(plt, key, by_algo, band, x_mode, cost_ymax, out_dir, color_of):
     h = fig.get_figheight()
     fig.suptitle("%s%s%s, cost limit %g" % (pc.env_title(env), grid, conv_text, limit), fontsize=12,
                  y=1 - 0.1 / h, va="top")
-    fig.text(0.5, 1 - 0.42 / h, "lines: mean over seeds; %s; %s" % (band_text, seeds_text),
+    unfinished = sum(1 for r in all_runs if r.get("unfinished"))
+    unfinished_text = "; %d unfinished run%s, drawn to the last iteration logged" % (unfinished, "" if unfinished == 1 else "s") \
+        if unfinished else ""
+    fig.text(0.5, 1 - 0.42 / h, "lines: mean over seeds; %s; %s%s" % (band_text, seeds_text, unfinished_text),
              ha="center", va="top", fontsize=9.5)
     fig.tight_layout(rect=(0, (0.1 + 0.2 * rows) / h, 1, 1 - 0.52 / h))
 
@@ -227,10 +233,12 @@ def main(argv=None):
                     help="x axis: iteration (default) or environment steps (TotalEnvSteps)")
     ap.add_argument("--cost-ymax", type=float, metavar="Y",
                     help="upper end of the cost axis (default: fit every line)")
+    ap.add_argument("--include-unfinished", action="store_true",
+                    help="also plot runs in progress, to their last logged iteration (the subtitle counts them)")
     args = ap.parse_args(argv)
 
     _, plt = pc.import_matplotlib()
-    groups = figure_groups(pc.load_finished_runs(args.runs))
+    groups = figure_groups(pc.load_finished_runs(args.runs, args.include_unfinished))
     if not groups:
         print("no finished runs found", file=sys.stderr)
         return 1

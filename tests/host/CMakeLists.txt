@@ -48,5 +48,6 @@ srl_add_test(exported_policy_test SOURCES exported_policy_test.cc LIBRARIES srl_
 add_executable(srl_run_policy ${PROJECT_SOURCE_DIR}/examples/run_policy/run_policy.cc)
 target_include_directories(srl_run_policy PRIVATE ${PROJECT_SOURCE_DIR}/framework/include)
 srl_add_test(eval_cli_test SOURCES eval_cli_test.cc cli_runner.cc LIBRARIES srl_host)
-target_compile_definitions(eval_cli_test PRIVATE SRL_RUN_POLICY_PATH="$<TARGET_FILE:srl_run_policy>")
+target_compile_definitions(eval_cli_test PRIVATE SRL_RUN_POLICY_PATH="$<TARGET_FILE:srl_run_policy>"
+  SRL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(eval_cli_test safe-rl-bench srl_classic srl_ppo srl_mujoco srl_run_policy)

@@ -185,6 +185,41 @@ TEST(Evaluation, AnExportedPolicyActsOutsideTheFrameworkBitForBit) {
 
 bool OnPath(const std::string& tool) { return std::system(("command -v " + tool + " > /dev/null").c_str()) == 0; }
 
+TEST(OutsideTools, SpinningUpReadsProgressTxtAndEvalTableReadsTheRuns) {
+  if (!OnPath("python3")) GTEST_SKIP() << "no python3";
+  TempDir dir;
+  const std::string run = dir / "runs/cartsafe/ppo/seed-0";
+  ASSERT_EQ(RunCli(kCartsafe + "--set eval_every=4 --set eval_episodes=2 --out " + run).code, 0);
+  const std::string scripts = std::string(SRL_SOURCE_DIR) + "/benchmarks/";
+  ASSERT_EQ(std::system(("python3 " + scripts + "spinup_progress.py " + run + " 2> /dev/null").c_str()), 0);
+  std::ifstream txt(run + "/progress.txt");
+  std::string header, line;
+  std::getline(txt, header);
+  EXPECT_EQ(header.rfind("Epoch\tTotalEnvInteracts\tAverageEpRet\tStdEpRet", 0), 0u) << header;
+  EXPECT_NE(header.find("\tAverageTestEpRet\t"), std::string::npos) << header;
+  const std::vector<json> rows = Rows(run);
+  for (const json& row : rows) {
+    ASSERT_TRUE(std::getline(txt, line));
+    std::istringstream fields(line);
+    double epoch, steps, ret;
+    fields >> epoch >> steps >> ret;
+    EXPECT_EQ(epoch, row["Iteration"].get<double>());
+    EXPECT_EQ(steps, row["TotalEnvSteps"].get<double>());
+    EXPECT_EQ(ret, row["Metrics/EpRet"].get<double>());
+  }
+  EXPECT_FALSE(std::getline(txt, line));
+
+  const std::string table = dir / "table.md";
+  ASSERT_EQ(std::system(("cd " + dir.path().string() + " && python3 " + scripts +
+                         "eval_table.py runs --episodes 3 --bin " + SRL_CLI_PATH + " --out " + table + " > /dev/null")
+                            .c_str()),
+            0);
+  const std::string text = ReadText(table);
+  EXPECT_NE(text.find("### cartsafe, limit"), std::string::npos) << text;
+  EXPECT_NE(text.find("| ppo | 1 |"), std::string::npos) << text;
+  EXPECT_EQ(ReadJson(run + "/eval/latest-mean.json")["episodes"].size(), 3u);
+}
+
 TEST(Render, WritesAVideoWithAFramePerStateAndItsFigures) {
   if (!OnPath("ffmpeg") || !OnPath("ffprobe")) GTEST_SKIP() << "ffmpeg or ffprobe is not on PATH (scripts/setup.sh)";
   TempDir dir;
