@@ -1,11 +1,14 @@
 // libFuzzer target for the settings a user writes: the text parsed strictly as a --config
 // or spec file, resolved against the host's schema and typed, expanded as a grid spec and
-// parsed as a tune spec, and read as a plugin's configuration schema. Every input must end
-// in a value or an srl::host::Error naming the problem, never in a crash, undefined
-// behaviour or another exception.
+// parsed as a tune spec, and read as a plugin's configuration schema; and read as an
+// exported policy.json by srl/policy.h, whose own JSON reader faces downloaded files. Every
+// input must end in a value or an srl::host::Error (std::runtime_error from srl/policy.h)
+// naming the problem, never in a crash, undefined behaviour or another exception.
 #include <cstddef>
 #include <cstdint>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "framework/experiment/grid_spec.h"
 #include "framework/experiment/tune_spec.h"
@@ -13,6 +16,7 @@
 #include "framework/host/error.h"
 #include "framework/host/host_config.h"
 #include "framework/host/json_file.h"
+#include "srl/policy.h"
 
 using srl::host::Error;
 
@@ -21,6 +25,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
     srl::host::ParseSchema(text.c_str(), "plugin 'fuzz'");
   } catch (const Error&) {
+  }
+  try {
+    const srl::exported::Policy policy = srl::exported::FromJson(text);
+    std::vector<double> obs(static_cast<size_t>(policy.obs_size), 0.5),
+        action(static_cast<size_t>(policy.action_dim()));
+    policy.Act(obs.data(), action.data());
+  } catch (const std::runtime_error&) {
   }
   nlohmann::json doc;
   try {
