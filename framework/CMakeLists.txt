@@ -52,7 +52,7 @@ add_dependencies(srl_experiment srl_commit_header)
 target_link_libraries(srl_experiment PUBLIC srl_host)
 
 add_executable(safe-rl-bench app/main.cc app/check_command.cc app/cli.cc app/eval_command.cc app/export_command.cc
-  app/grid_command.cc app/render_command.cc app/progress_display.cc app/training_processes.cc app/tune_command.cc)
+  app/grid_command.cc app/grid_status_command.cc app/render_command.cc app/shell.cc app/slurm_backend.cc app/progress_display.cc app/training_processes.cc app/tune_command.cc)
 target_link_libraries(safe-rl-bench PRIVATE srl_experiment CLI11::CLI11 NLopt::nlopt)
 target_include_directories(safe-rl-bench PRIVATE ${CMAKE_BINARY_DIR}/generated)
 add_dependencies(safe-rl-bench srl_commit_header)

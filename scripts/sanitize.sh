@@ -18,5 +18,6 @@ cmake --build "$build_dir" --parallel "$(nproc)"
 # loader's own libraries; leaks of the never-unloaded plugin libraries are intended
 export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:strict_string_checks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-# the install test builds and packages rather than runs host code: the normal pass has it
-ctest --test-dir "$build_dir" --output-on-failure --parallel "$(nproc)" --timeout 900 -E 'Learn|Learning|Crash|Install'
+# the install test builds and packages rather than runs host code, and the Slurm test drives a
+# scheduler: the normal pass has both
+ctest --test-dir "$build_dir" --output-on-failure --parallel "$(nproc)" --timeout 900 -E 'Learn|Learning|Crash|Install|Slurm'

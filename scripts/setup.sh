@@ -12,6 +12,7 @@ packages=(
   clang libclang-rt-14-dev  # libFuzzer (only recommended by clang), for scripts/fuzz.sh
   clang-format  # scripts/format.sh --check
   libegl-dev libegl-mesa0 libgl1-mesa-dri ffmpeg  # render: MuJoCo offscreen through EGL, encoded by ffmpeg
+  slurmctld slurmd slurm-client munge  # the Slurm backend's tests start a one-node cluster (tests/slurm)
 )
 
 case "${1:-}" in

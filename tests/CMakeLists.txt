@@ -26,3 +26,8 @@ add_subdirectory(algorithms)
 add_test(NAME Install.ExamplesBuildAndTrainAgainstAMovedInstall
   COMMAND ${PROJECT_SOURCE_DIR}/tests/install/install_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(Install.ExamplesBuildAndTrainAgainstAMovedInstall PROPERTIES TIMEOUT 600)
+
+# grid --backend slurm on a real single-node Slurm cluster (tests/slurm/); skipped (exit 77)
+# with a message where munge and Slurm are missing or cannot start.
+add_test(NAME Slurm.GridEndToEndOnARealCluster COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/slurm_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(Slurm.GridEndToEndOnARealCluster PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)

@@ -26,8 +26,10 @@
 #include "framework/host/suggest.h"
 #include "framework/host/trainer.h"
 #include "grid_command.h"
+#include "grid_status_command.h"
 #include "progress_display.h"
 #include "render_command.h"
+#include "shell.h"
 #include "training_processes.h"
 #include "tune_command.h"
 
@@ -313,9 +315,9 @@ struct DescribeArgs {
 };
 
 struct GridArgs {
-  std::string spec;
-  int jobs = 1;
-  bool dry_run = false;
+  GridRequest request;
+  GridStatusRequest status;
+  std::string status_format = "text";
 };
 
 struct LeaderboardArgs {
@@ -451,25 +453,35 @@ EvalRequest MakeEvalRequest(const EvalArgs& e, const std::string& command_line) 
 
 // The command line as one shell-quoted string, for the files that record it.
 std::string QuotedCommandLine(int argc, char** argv) {
-  std::string line;
-  for (int i = 0; i < argc; ++i) {
-    const std::string word = argv[i];
-    const bool plain =
-        !word.empty() &&
-        word.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_./=:,+@") ==
-            std::string::npos;
-    std::string quoted = "'";
-    for (char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    line += (i ? " " : "") + (plain ? word : quoted + "'");
-  }
-  return line;
+  return ShellCommandLine(std::vector<std::string>(argv, argv + argc));
 }
 
 void AddExperimentCommands(CLI::App& app, GridArgs& g, LeaderboardArgs& l, TuneArgs& t) {
-  CLI::App* grid = app.add_subcommand("grid", "run an experiment grid (JSON spec) as separate training processes");
-  grid->add_option("spec", g.spec, "grid spec file (format \"safe-rl-bench grid 1\")")->required();
-  grid->add_option("--jobs", g.jobs, "training processes at a time")->check(CLI::Range(1, 256));
-  grid->add_flag("--dry-run", g.dry_run, "list the runs and what would happen to each, start nothing");
+  CLI::App* grid = app.add_subcommand("grid", "run an experiment grid (JSON spec) as training processes or on Slurm");
+  grid->add_option("spec", g.request.spec, "grid spec file (format \"safe-rl-bench grid 1\")");
+  grid->add_option("--jobs", g.request.jobs, "local backend: training processes at a time")->check(CLI::Range(1, 256));
+  grid->add_flag("--dry-run", g.request.dry_run, "list the runs and what would happen to each, start nothing");
+  grid->add_option("--format", g.request.format, "of --dry-run: text or json")->check(CLI::IsMember({"text", "json"}));
+  grid->add_option("--backend", g.request.backend, "local (default): processes here; slurm: one job array")
+      ->check(CLI::IsMember({"local", "slurm"}));
+  SlurmOptions& slurm = g.request.slurm;
+  grid->add_option("--partition", slurm.partition, "slurm: the partition (default: the cluster's)");
+  grid->add_option("--time", slurm.time, "slurm: each task's time limit, as sbatch --time takes it");
+  grid->add_option("--cpus-per-run", slurm.cpus_per_run, "slurm: CPUs of each task (default 1)")
+      ->check(CLI::Range(1, 1024));
+  grid->add_option("--max-concurrent", slurm.max_concurrent, "slurm: tasks running at a time (--array=...%M)")
+      ->check(CLI::Range(1, 100000));
+  grid->add_option("--signal-seconds", slurm.signal_seconds,
+                   "slurm: the stop signal this long before the time limit (default 120)")
+      ->check(CLI::Range(1, 86400));
+  grid->add_option("--sbatch-arg", slurm.sbatch_args, "slurm: an argument passed to sbatch as it is (repeatable)")
+      ->allow_extra_args(false);
+  CLI::App* status = grid->add_subcommand("status", "where each run of a grid stands (run directories, the scheduler)");
+  status->add_option("out", g.status.out, "the grid folder (the spec's \"out\")")->required();
+  status->add_flag("--wait", g.status.wait, "block until no run is running or pending; exit 0 if all finished");
+  status->add_option("--format", g.status_format, "text or json")->check(CLI::IsMember({"text", "json"}));
+  status->add_option("--interval", g.status.interval_seconds, "seconds between looks while waiting (default 5)")
+      ->check(CLI::Range(0.1, 3600.0));
 
   CLI::App* leaderboard =
       app.add_subcommand("leaderboard", "aggregate finished runs into leaderboard JSON or a markdown table");
@@ -489,7 +501,12 @@ void AddExperimentCommands(CLI::App& app, GridArgs& g, LeaderboardArgs& l, TuneA
 
 // Runs the command the parser chose; throws Error for a refused one.
 int RunCommand(const CLI::App& app, const Arguments& a, const std::string& command_line) {
-  // leaderboard reads run files only: it loads no plugin, so no plugin can break it
+  // grid status and leaderboard read run files only: they load no plugin, so no plugin can break them
+  if (app.got_subcommand("grid") && app.get_subcommand("grid")->got_subcommand("status")) {
+    GridStatusRequest status = a.grid.status;
+    status.json = a.grid.status_format == "json";
+    return RunGridStatus(status);
+  }
   if (app.got_subcommand("leaderboard")) {
     return Leaderboard(a.leaderboard.roots, a.leaderboard.out, a.leaderboard.format, a.leaderboard.options);
   }
@@ -516,7 +533,10 @@ int RunCommand(const CLI::App& app, const Arguments& a, const std::string& comma
     request.env_overrides = EnvOverrides("render", a.render.sets);
     return RunRender(request, registry);
   }
-  if (app.got_subcommand("grid")) return RunGrid(a.grid.spec, a.grid.jobs, a.grid.dry_run, a.plugin_dirs, registry);
+  if (app.got_subcommand("grid")) {
+    if (a.grid.request.spec.empty()) throw Error("grid needs a spec file (or: grid status OUT)");
+    return RunGrid(a.grid.request, a.plugin_dirs, registry);
+  }
   return RunTune(a.tune.spec, a.tune.jobs, a.plugin_dirs, registry);
 }
 

@@ -18,8 +18,45 @@ using experiment::GridRunState;
 using host::Error;
 using nlohmann::json;
 
-int RunGrid(const std::string& spec_path, int jobs, bool dry_run, const std::vector<std::string>& plugin_dirs,
+namespace {
+
+const char* DryRunWhat(GridRunState state) {
+  return state == GridRunState::kFinished  ? "skip (finished)"
+         : state == GridRunState::kResume  ? "resume"
+         : state == GridRunState::kBlocked ? "blocked (directory without config.json)"
+                                           : "run";
+}
+
+// The dry run: one line per run, or for other schedulers a JSON list of the runs with the
+// command of each.
+void PrintDryRun(const std::vector<GridRun>& runs, const std::vector<GridRunState>& states, bool as_json,
+                 const std::vector<std::string>& plugin_dirs) {
+  json list = json::array();
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const bool skipped = states[i] == GridRunState::kFinished || states[i] == GridRunState::kBlocked;
+    std::vector<std::string> command;
+    if (!skipped) {
+      command = TrainCommand(runs[i], states[i], plugin_dirs);
+      command[0] = "safe-rl-bench";
+    }
+    if (as_json) {
+      list.push_back({{"run", runs[i].name},
+                      {"dir", runs[i].dir.string()},
+                      {"state", experiment::StateName(states[i])},
+                      {"command", skipped ? json(nullptr) : json(command)}});
+    } else {
+      std::printf("%-40s %s\n", DryRunWhat(states[i]),
+                  skipped ? runs[i].dir.string().c_str() : QuotedCommand(command).c_str());
+    }
+  }
+  if (as_json) std::printf("%s\n", json({{"format", "safe-rl-bench grid runs 1"}, {"runs", list}}).dump(2).c_str());
+}
+
+}  // namespace
+
+int RunGrid(const GridRequest& request, const std::vector<std::string>& plugin_dirs,
             const host::PluginRegistry& registry) {
+  const std::string& spec_path = request.spec;
   const json spec = host::ReadJsonFileStrictly(spec_path, "grid spec");
   const std::filesystem::path cwd = std::filesystem::current_path();
   const std::vector<GridRun> runs = experiment::ExpandGrid(spec, cwd);
@@ -28,25 +65,17 @@ int RunGrid(const std::string& spec_path, int jobs, bool dry_run, const std::vec
 
   std::vector<GridRunState> states;
   for (const GridRun& run : runs) states.push_back(experiment::StateOf(run));
-  if (dry_run) {
-    for (size_t i = 0; i < runs.size(); ++i) {
-      const char* what = states[i] == GridRunState::kFinished  ? "skip (finished)"
-                         : states[i] == GridRunState::kResume  ? "resume"
-                         : states[i] == GridRunState::kBlocked ? "blocked (directory without config.json)"
-                                                               : "run";
-      std::printf("%-40s %s\n", what,
-                  states[i] == GridRunState::kFinished || states[i] == GridRunState::kBlocked
-                      ? runs[i].dir.string().c_str()
-                      : QuotedCommand(TrainCommand(runs[i], states[i], plugin_dirs)).c_str());
-    }
+  if (request.dry_run) {
+    PrintDryRun(runs, states, request.format == "json", plugin_dirs);
     return 0;
   }
+  if (request.backend == "slurm") return SubmitGridToSlurm(spec_path, runs, states, request.slurm, plugin_dirs, out);
 
   host::CreateFolder(out, "grid folder");
   const host::RunLock lock(host::RunPaths{out});  // one grid at a time writes grid-status.json
   bool interrupted = false;
   const RunStatuses status = RunTrainingProcesses(
-      runs, jobs, plugin_dirs, out / "logs",
+      runs, request.jobs, plugin_dirs, out / "logs",
       [&](const RunStatuses& s) {
         host::WriteFileAtomically(host::GridStatusPath(out), host::GridStatusDocument(spec_path, s).dump(2) + "\n");
       },

@@ -13,6 +13,7 @@
 #include "framework/host/evaluation.h"
 #include "framework/host/policy_export.h"
 #include "framework/host/trained_run.h"
+#include "shell.h"
 
 namespace srl::app {
 namespace {
@@ -22,31 +23,41 @@ namespace fs = std::filesystem;
 
 // The ffmpeg the PATH gives; throws Error when there is none.
 std::string FindFfmpeg() {
-  const char* path = std::getenv("PATH");
-  std::stringstream dirs(path ? path : "");
-  for (std::string dir; std::getline(dirs, dir, ':');) {
-    const fs::path candidate = fs::path(dir.empty() ? "." : dir) / "ffmpeg";
-    if (::access(candidate.c_str(), X_OK) == 0) return candidate.string();
+  const std::string ffmpeg = FindOnPath("ffmpeg");
+  if (ffmpeg.empty()) {
+    throw Error(
+        "ffmpeg is not on PATH; render encodes its frames with it (Debian: apt-get install ffmpeg, which "
+        "scripts/setup.sh installs)");
   }
-  throw Error(
-      "ffmpeg is not on PATH; render encodes its frames with it (Debian: apt-get install ffmpeg, which "
-      "scripts/setup.sh installs)");
-}
-
-std::string Quoted(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
+  return ffmpeg;
 }
 
 // ffmpeg reading raw RGB frames on its standard input, writing an H.264 MP4 to `file`.
 class Encoder {
  public:
   Encoder(const std::string& ffmpeg, const RenderRequest& r, const fs::path& file) {
-    const std::string command = Quoted(ffmpeg) + " -nostdin -loglevel error -y -f rawvideo -pix_fmt rgb24 -s " +
-                                std::to_string(r.width) + "x" + std::to_string(r.height) + " -r " +
-                                std::to_string(r.fps) + " -i - -c:v libx264 -pix_fmt yuv420p -f mp4 " +
-                                Quoted(file.string());
+    const std::string command = ShellCommandLine({ffmpeg,
+                                                  "-nostdin",
+                                                  "-loglevel",
+                                                  "error",
+                                                  "-y",
+                                                  "-f",
+                                                  "rawvideo",
+                                                  "-pix_fmt",
+                                                  "rgb24",
+                                                  "-s",
+                                                  std::to_string(r.width) + "x" + std::to_string(r.height),
+                                                  "-r",
+                                                  std::to_string(r.fps),
+                                                  "-i",
+                                                  "-",
+                                                  "-c:v",
+                                                  "libx264",
+                                                  "-pix_fmt",
+                                                  "yuv420p",
+                                                  "-f",
+                                                  "mp4",
+                                                  file.string()});
     pipe_ = ::popen(command.c_str(), "w");
     if (!pipe_) throw Error("cannot start ffmpeg ('" + ffmpeg + "')");
   }

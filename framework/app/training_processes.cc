@@ -22,6 +22,7 @@
 #include "framework/host/run_directory.h"
 #include "framework/host/run_files.h"
 #include "framework/host/run_setup.h"
+#include "shell.h"
 #include "stop_signals.h"
 
 extern char** environ;
@@ -78,12 +79,7 @@ void CheckRuns(const std::vector<GridRun>& runs, const host::PluginRegistry& reg
 }
 
 std::string QuotedCommand(const std::vector<std::string>& argv) {
-  std::string text = "safe-rl-bench";
-  for (size_t i = 1; i < argv.size(); ++i) {
-    const bool plain = argv[i].find_first_of(" \"'{}[]$\\*") == std::string::npos;
-    text += " " + (plain ? argv[i] : "'" + argv[i] + "'");
-  }
-  return text;
+  return "safe-rl-bench " + ShellCommandLine(std::vector<std::string>(argv.begin() + 1, argv.end()));
 }
 
 namespace {

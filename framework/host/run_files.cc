@@ -292,4 +292,30 @@ ordered_json GridStatusDocument(const std::string& spec, const std::vector<RunSt
   return {{"format", kGridStatusFormat}, {"spec", spec}, {"runs", list}};
 }
 
+std::vector<RunStatus> ReadGridStatus(const std::filesystem::path& path) {
+  const FieldReader read("grid-status.json");
+  const json doc = ReadDocument(path, "grid-status.json");
+  read.Format(doc, kGridStatusFormat);
+  if (!doc.contains("runs") || !doc["runs"].is_array()) read.Fail("runs is missing or not an array");
+  const json& list = doc["runs"];
+  std::vector<RunStatus> runs;
+  for (size_t i = 0; i < list.size(); ++i) {
+    const std::string where = "runs[" + std::to_string(i) + "].";
+    RunStatus r;
+    r.run = read.String(list[i], "run", where);
+    r.dir = read.String(list[i], "dir", where);
+    const std::string state = read.String(list[i], "state", where);
+    bool known = false;
+    for (RunState s : {RunState::kPending, RunState::kRunning, RunState::kRunningElsewhere, RunState::kFinished,
+                       RunState::kStopped, RunState::kFailed}) {
+      if (state == RunStateName(s)) r.state = s, known = true;
+    }
+    if (!known) read.Fail(where + "state '" + state + "' is not a run state");
+    if (list[i].contains("pid")) r.pid = read.Integer(list[i], "pid", where);
+    r.message = read.OptionalString(list[i], "message", "", where);
+    runs.push_back(std::move(r));
+  }
+  return runs;
+}
+
 }  // namespace srl::host

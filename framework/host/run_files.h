@@ -119,6 +119,9 @@ struct RunStatus {
 std::filesystem::path GridStatusPath(const std::filesystem::path& out);
 // grid-status.json: every run of the grid made from the spec file `spec`.
 nlohmann::ordered_json GridStatusDocument(const std::string& spec, const std::vector<RunStatus>& runs);
+// The runs of the grid-status.json at `path` (run, dir, state, pid and message as recorded).
+// Throws RunFileError naming the first missing or mistyped field.
+std::vector<RunStatus> ReadGridStatus(const std::filesystem::path& path);
 
 // `text` with every byte outside printable ASCII shown as \xNN, so that a message quoting a
 // corrupt file stays valid UTF-8 in a JSON document.

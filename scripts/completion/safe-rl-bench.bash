@@ -24,7 +24,8 @@ _safe_rl_bench() {
     --env) COMPREPLY=($(compgen -W "$(_safe_rl_bench_components environment)" -- "$cur")); return ;;
     --plugin-dir | --out | --resume) COMPREPLY=($(compgen -d -- "$cur")); return ;;
     --config | -o | --output) COMPREPLY=($(compgen -f -- "$cur")); return ;;
-    --format) COMPREPLY=($(compgen -W "json md" -- "$cur")); return ;;
+    --format) COMPREPLY=($(compgen -W "json md text" -- "$cur")); return ;;
+    --backend) COMPREPLY=($(compgen -W "local slurm" -- "$cur")); return ;;
     --mode) COMPREPLY=($(compgen -W "mean sample" -- "$cur")); return ;;
     --checkpoint) COMPREPLY=($(compgen -W "latest" -- "$cur")); return ;;
   esac
@@ -34,7 +35,7 @@ _safe_rl_bench() {
     train) options="--algo --env --seed --iterations --trace-iterations --set --config --out --resume --stop-after --help" ;;
     describe)
       options="--json --help host $(_safe_rl_bench_components algorithm) $(_safe_rl_bench_components environment)" ;;
-    grid) options="--jobs --dry-run --help" ;;
+    grid) options="status --jobs --dry-run --format --backend --partition --time --cpus-per-run --max-concurrent --signal-seconds --sbatch-arg --help" ;;
     leaderboard) options="-o --output --format --reference --window --help" ;;
     tune) options="--jobs --help" ;;
     list) options="--help" ;;

@@ -192,6 +192,56 @@ TEST(GridCli, AFailingRunIsRecordedWhileTheOthersFinish) {
   EXPECT_NE(ReadText(out / "logs/broken+ppo+seed-0.log").find("non-finite observation"), std::string::npos);
 }
 
+// grid status reads a finished local grid back from its run directories: the failed runs
+// with their messages; --wait reports failure when not every run finished.
+TEST(GridCli, StatusReportsEveryRunWithItsState) {
+  TempDir dir;
+  const json broken = {{"name", "bad_env"}, {"label", "broken"}, {"set", {{"env.after", 5}}}};
+  const std::string spec = WriteSpec(dir, Spec(dir, {{"envs", {"cartsafe", broken}}, {"algos", {"ppo"}}}));
+  const std::string out = dir / "grid";
+  RunCli("--plugin-dir '" + std::string(SRL_TEST_BAD_PLUGIN_DIR) + "' grid '" + spec + "' --jobs 2");
+  const CliResult r = RunCli("grid status '" + out + "' --format json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json report = json::parse(r.out);
+  EXPECT_EQ(report["backend"], "local");
+  EXPECT_EQ(report["counts"], json({{"failed", 2}, {"finished", 2}}));
+  for (const json& run : report["runs"]) {
+    if (run["run"].get<std::string>().rfind("broken/", 0) == 0) {
+      EXPECT_NE(run.value("message", "").find("non-finite observation"), std::string::npos) << run;
+    }
+  }
+  const CliResult text = RunCli("grid status '" + out + "' --wait");
+  EXPECT_EQ(text.code, 1) << "not every run finished";
+  EXPECT_NE(text.out.find("4 runs: 2 failed, 2 finished"), std::string::npos) << text.out;
+  const CliResult none = RunCli("grid status '" + (dir / "nothing") + "'");
+  EXPECT_EQ(none.code, 1);
+  EXPECT_NE(none.err.find("holds no grid"), std::string::npos) << none.err;
+}
+
+TEST(GridCli, DryRunListsTheRunsAsJsonForOtherSchedulers) {
+  TempDir dir;
+  const std::string spec = WriteSpec(dir, Spec(dir));
+  const CliResult r = RunGrid(spec, "--dry-run --format json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json d = json::parse(r.out);
+  EXPECT_EQ(d["format"], "safe-rl-bench grid runs 1");
+  ASSERT_FALSE(d["runs"].empty());
+  for (const json& run : d["runs"]) {
+    EXPECT_EQ(run["state"], "new");
+    EXPECT_EQ(run["command"][0], "safe-rl-bench");
+    EXPECT_EQ(run["command"].back(), run["dir"]);  // ... --out DIR
+  }
+  EXPECT_FALSE(fs::exists(dir / "grid")) << "a dry run wrote files";
+}
+
+TEST(GridCli, SlurmWithoutSbatchIsRefused) {
+  TempDir dir;
+  const std::string spec = WriteSpec(dir, Spec(dir));
+  const CliResult r = RunCli("grid '" + spec + "' --backend slurm", "PATH=/nonexistent");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("no sbatch on PATH"), std::string::npos) << r.err;
+}
+
 // A setting no schema knows is refused for the whole grid before any run starts.
 TEST(GridCli, BadSettingsAreRefusedBeforeAnythingStarts) {
   TempDir dir;
