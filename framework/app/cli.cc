@@ -534,7 +534,10 @@ int RunCommand(const CLI::App& app, const Arguments& a, const std::string& comma
     return RunRender(request, registry);
   }
   if (app.got_subcommand("grid")) {
-    if (a.grid.request.spec.empty()) throw Error("grid needs a spec file (or: grid status OUT)");
+    if (a.grid.request.spec.empty()) {  // a usage error, as a missing required argument is
+      std::fprintf(stderr, "error: grid needs a SPEC file (or: grid status OUT); see safe-rl-bench grid --help\n");
+      return 2;
+    }
     return RunGrid(a.grid.request, a.plugin_dirs, registry);
   }
   return RunTune(a.tune.spec, a.tune.jobs, a.plugin_dirs, registry);
