@@ -25,9 +25,10 @@ add_subdirectory(algorithms)
 # The installed package and the out-of-tree examples (tests/install/install_test.sh).
 add_test(NAME Install.ExamplesBuildAndTrainAgainstAMovedInstall
   COMMAND ${PROJECT_SOURCE_DIR}/tests/install/install_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-set_tests_properties(Install.ExamplesBuildAndTrainAgainstAMovedInstall PROPERTIES TIMEOUT 600)
+# COST: the two long tests start first, so that the short ones fill the other core beside them
+set_tests_properties(Install.ExamplesBuildAndTrainAgainstAMovedInstall PROPERTIES TIMEOUT 600 COST 1000)
 
 # grid --backend slurm on a real single-node Slurm cluster (tests/slurm/); skipped (exit 77)
 # with a message where munge and Slurm are missing or cannot start.
 add_test(NAME Slurm.GridEndToEndOnARealCluster COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/slurm_test.sh ${CMAKE_BINARY_DIR})
-set_tests_properties(Slurm.GridEndToEndOnARealCluster PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+set_tests_properties(Slurm.GridEndToEndOnARealCluster PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 COST 2000)
