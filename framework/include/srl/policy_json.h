@@ -9,10 +9,11 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
-#include <utility>
 #include <vector>
 
 namespace srl::policy_json {
+
+struct Member;
 
 // One parsed JSON value; object members keep their order.
 struct Value {
@@ -22,16 +23,25 @@ struct Value {
   double number = 0.0;
   std::string string;
   std::vector<Value> array;
-  std::vector<std::pair<std::string, Value>> object;
+  std::vector<Member> object;
 
   // The member `key` of an object; nullptr when absent or when this is not an object.
-  const Value* Find(std::string_view key) const {
-    for (const auto& [name, value] : object) {
-      if (name == key) return &value;
-    }
-    return nullptr;
-  }
+  const Value* Find(std::string_view key) const;
 };
+
+// One member of an object. (Not a std::pair: a pair of an incomplete type is refused by
+// some standard libraries.)
+struct Member {
+  std::string name;
+  Value value;
+};
+
+inline const Value* Value::Find(std::string_view key) const {
+  for (const Member& m : object) {
+    if (m.name == key) return &m.value;
+  }
+  return nullptr;
+}
 
 namespace detail {
 
@@ -87,7 +97,7 @@ class Parser {
           if (Peek() != '"') Fail("expected a member name");
           std::string name = String();
           Expect(':');
-          v.object.emplace_back(std::move(name), Parse(depth + 1));
+          v.object.push_back(Member{std::move(name), Parse(depth + 1)});
         } while (Comma());
         Expect('}');
         return v;
