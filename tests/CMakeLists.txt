@@ -6,6 +6,11 @@ function(srl_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE GTest::gtest_main ${ARG_LIBRARIES})
+  # the sanitizer pass compiles the tests' own code at -O0 (SRL_TEST_COMPILE_OPTIONS): what
+  # they test lives in the libraries, built as the pass says, and -O0 halves their compile
+  if(SRL_TEST_COMPILE_OPTIONS)
+    target_compile_options(${name} PRIVATE ${SRL_TEST_COMPILE_OPTIONS})
+  endif()
   # a test may reach any file of the tree (envs/..., framework/...); plugins see the SDK only
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
