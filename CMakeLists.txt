@@ -15,6 +15,7 @@ endif()
 
 option(SRL_NATIVE "Optimise for this machine's CPU (-march=native)" ON)
 option(SRL_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SRL_BUILD_SLOW_TESTS "Build the learning regressions and the crash sweep too" ON)
 option(SRL_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
 option(SRL_BUILD_FUZZERS "Build the libFuzzer targets (clang; see scripts/fuzz.sh)" OFF)
 

@@ -11,7 +11,7 @@ build_dir=${BUILD_DIR:-build-asan}
 flags="-O1 -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all -fno-omit-frame-pointer"
 # the test executables' own code at -O0: the code under test is in the libraries, at -O1
 cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=None -DSRL_NATIVE=OFF -DSRL_BUILD_BENCHMARKS=OFF \
-  -DSRL_TEST_COMPILE_OPTIONS=-O0 \
+  -DSRL_TEST_COMPILE_OPTIONS=-O0 -DSRL_BUILD_SLOW_TESTS=OFF \
   "-DCMAKE_CXX_FLAGS=$flags" "-DCMAKE_C_FLAGS=$flags" \
   "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined" "-DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=address,undefined" \
   "-DCMAKE_MODULE_LINKER_FLAGS=-fsanitize=address,undefined"

@@ -11,9 +11,15 @@ add_dependencies(cli_test safe-rl-bench srl_classic srl_ppo test_bad_env test_ba
 srl_add_test(pipeline_test SOURCES pipeline_test.cc cli_runner.cc LIBRARIES nlohmann_json::nlohmann_json)
 add_dependencies(pipeline_test safe-rl-bench srl_classic srl_ppo srl_focops srl_cpo srl_mujoco)
 
-srl_add_test(learning_test SOURCES learning_test.cc cli_runner.cc LIBRARIES nlohmann_json::nlohmann_json)
-add_dependencies(learning_test safe-rl-bench srl_classic srl_ppo srl_ppo_lagrangian srl_focops srl_cpo
-  srl_trpo_lagrangian srl_pcpo)
+# the learning regressions and the crash sweep: the normal pass runs them, the sanitizer
+# pass (SRL_BUILD_SLOW_TESTS=OFF) does not build them
+if(SRL_BUILD_SLOW_TESTS)
+  srl_add_test(learning_test SOURCES learning_test.cc cli_runner.cc LIBRARIES nlohmann_json::nlohmann_json)
+  add_dependencies(learning_test safe-rl-bench srl_classic srl_ppo srl_ppo_lagrangian srl_focops srl_cpo
+    srl_trpo_lagrangian srl_pcpo)
+  srl_add_test(crash_test SOURCES crash_test.cc cli_runner.cc LIBRARIES nlohmann_json::nlohmann_json)
+  add_dependencies(crash_test safe-rl-bench srl_classic srl_ppo)
+endif()
 
 srl_add_test(grid_spec_test SOURCES grid_spec_test.cc cli_runner.cc LIBRARIES srl_experiment)
 target_compile_definitions(grid_spec_test PRIVATE SRL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -29,9 +35,6 @@ add_dependencies(tune_test safe-rl-bench srl_classic srl_focops)
 
 srl_add_test(trace_test SOURCES trace_test.cc cli_runner.cc LIBRARIES srl_host)
 add_dependencies(trace_test safe-rl-bench srl_classic srl_ppo)
-
-srl_add_test(crash_test SOURCES crash_test.cc cli_runner.cc LIBRARIES nlohmann_json::nlohmann_json)
-add_dependencies(crash_test safe-rl-bench srl_classic srl_ppo)
 
 srl_add_test(bad_input_test SOURCES bad_input_test.cc cli_runner.cc LIBRARIES nlohmann_json::nlohmann_json)
 target_compile_definitions(bad_input_test PRIVATE SRL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
