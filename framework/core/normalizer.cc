@@ -18,6 +18,18 @@ void RunningNormalizer::Update(std::span<const double> x) {
   }
 }
 
+void RunningNormalizer::Merge(const RunningNormalizer& other) {
+  if (other.count_ == 0) return;
+  const double na = static_cast<double>(count_), nb = static_cast<double>(other.count_);
+  const double n = na + nb;
+  for (size_t i = 0; i < mean_.size(); ++i) {
+    const double delta = other.mean_[i] - mean_[i];
+    mean_[i] += delta * (nb / n);
+    m2_[i] += other.m2_[i] + delta * delta * (na * nb / n);
+  }
+  count_ += other.count_;
+}
+
 std::vector<double> RunningNormalizer::std() const {
   std::vector<double> s(mean_.size(), 0.0);
   if (count_ < 2) return s;

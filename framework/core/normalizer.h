@@ -15,6 +15,11 @@ class RunningNormalizer {
 
   // Folds one observation into the statistics.
   void Update(std::span<const double> x);
+
+  // Folds in the statistics of `other` (same dimension), as if its observations had been
+  // folded in one by one after this one's, up to rounding (Chan, Golub and LeVeque's
+  // pairwise update).
+  void Merge(const RunningNormalizer& other);
   // out = clip((x - mean) / max(std, floor), -clip, clip); where max(std, floor) is 0 (a
   // floor of 0 and no spread yet), out = clip(x - mean, -clip, clip).
   void Normalize(std::span<const double> x, std::span<double> out) const;

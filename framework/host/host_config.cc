@@ -10,7 +10,7 @@ const nlohmann::json& HostSchema() {
     "iterations": {"type": "integer", "default": 500, "min": 1, "max": 100000000, "doc": "policy updates K"},
     "steps_per_iteration": {"type": "integer", "default": 2048, "min": 1, "max": 10000000, "doc": "environment steps N per batch"},
     "num_envs": {"type": "integer", "default": 1, "min": 1, "max": 4096, "doc": "environment instances V; each runs N/V steps per iteration from a reset"},
-    "threads": {"type": "integer", "default": 1, "min": 1, "max": 256, "doc": "worker threads: they step the environments, and a second one fits the critics beside the policy update"},
+    "threads": {"type": "integer", "default": 1, "min": 1, "max": 256, "doc": "worker threads: they step the environments (with normalizer_update per_batch each runs its instances for the whole batch), and a second one fits the critics beside the policy update"},
     "hidden_sizes": {"type": "integer_array", "default": [64, 64], "min": 1, "max": 4096, "doc": "hidden layer widths of the policy and both critics"},
     "init_log_std": {"type": "number", "default": -0.5, "min": -20, "max": 5, "doc": "initial log-std of a Gaussian policy"},
     "gamma": {"type": "number", "default": 0.99, "min": 0, "max": 1, "doc": "reward discount"},
@@ -19,6 +19,7 @@ const nlohmann::json& HostSchema() {
     "cost_limit": {"type": "number", "default": null, "nullable": true, "doc": "constraint limit b (null: the environment's)"},
     "truncation": {"type": "string", "default": "bootstrap", "choices": ["bootstrap", "terminal"], "doc": "time-limit truncation bootstraps V(s_T) or is treated as terminal (FOCOPS reference code)"},
     "normalize_obs": {"type": "boolean", "default": true, "doc": "running mean/std observation normalization"},
+    "normalizer_update": {"type": "string", "default": "per_step", "choices": ["per_step", "per_batch"], "doc": "per_step: one set of statistics, updated after every step of every instance (the reference's); per_batch: each instance adds its own observations to a copy, merged in instance order after the batch, so that each worker thread runs its instances for the whole batch"},
     "obs_clip": {"type": "number", "default": 5, "min": 0, "doc": "clip of normalized observations"},
     "obs_std_floor": {"type": "number", "default": 0.01, "min": 0, "doc": "floor of the normalizer's std (0: none; a dimension without spread is then only centred)"},
     "policy_lr": {"type": "number", "default": 0.0003, "min": 0, "doc": "Adam learning rate of the policy service's optimizer"},
@@ -53,6 +54,7 @@ HostConfig HostConfig::FromJson(const nlohmann::json& c, double env_cost_limit, 
   h.cost_limit = c.at("cost_limit").is_null() ? env_cost_limit : c.at("cost_limit").get<double>();
   h.truncation_bootstrap = c.at("truncation") == "bootstrap";
   h.normalize_obs = c.at("normalize_obs");
+  h.normalizer_per_batch = c.at("normalizer_update") == "per_batch";
   h.obs_clip = c.at("obs_clip");
   h.obs_std_floor = c.at("obs_std_floor");
   h.policy_lr = c.at("policy_lr");

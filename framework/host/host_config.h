@@ -27,6 +27,7 @@ struct HostConfig {
   double cost_limit;  // resolved: the environment's default unless set
   bool truncation_bootstrap;
   bool normalize_obs;
+  bool normalizer_per_batch;  // normalizer_update "per_batch": instances sampled independently
   double obs_clip;
   double obs_std_floor;
   double policy_lr;

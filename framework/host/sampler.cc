@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <utility>
 
 #include "error.h"
 
@@ -30,9 +32,17 @@ Sampler::Sampler(const ComponentRef& env, const nlohmann::json& env_config, cons
 }
 
 // One Collect call: the batch being filled, and what each instance's running episode has
-// gathered so far. Its steps, in order: Clear, then for each of the N/V time steps Act (the
-// policy on every instance's observation), the instances' Step on the pool, and Record (each
-// instance's outcome); then Finish.
+// gathered so far. Its steps: Clear, then one of two schedules, then Finish.
+// - Lockstep (normalizer_update per_step): for each of the N/V time steps, Act (the policy
+//   on every instance's observation, one batched pass, the shared statistics updated per
+//   observation), the instances' Step on the pool, and Record (each instance's outcome).
+// - Independent (per_batch): each instance runs its N/V steps on a worker of the pool, with
+//   a policy copy of its own, normalizing with the run's statistics plus its own
+//   observations of this batch; the statistics are merged in instance order at the end.
+//   An instance's steps depend on nothing but itself, so the batch does not depend on the
+//   number of threads.
+// Episodes and bootstrap states are listed per instance and put in (time step, instance)
+// order by Finish, the order in which lockstep sampling meets them.
 class Sampler::Batch {
  public:
   Batch(Sampler& sampler, Policy<NetScalar>& policy, RunningNormalizer& normalizer, bool record_metrics, Rollout& out)
@@ -46,30 +56,92 @@ class Sampler::Batch {
         v_(config_.num_envs),
         steps_(config_.steps_per_iteration / v_),
         box_(spec_.action_kind == SRL_SPACE_BOX),
-        running_(v_),
-        cost_discount_(v_, 1.0),
-        normalized_(spec_.obs_dim, v_),
-        current_(spec_.obs_dim, v_) {}
+        lanes_(v_) {}
 
   void Run() {
     Clear();
-    for (int i = 0; i < v_; ++i) Reset(i);
-    for (int64_t t = 0; t < steps_; ++t) {
-      Act(t);
-      sampler_.pool_.ParallelFor(v_, [&](int i) {
-        sampler_.envs_[i]->Step({sampler_.env_actions_.col(i).data(), size_t(spec_.action_dim)}, sampler_.results_[i]);
-      });
-      for (int i = 0; i < v_; ++i) Record(i, t);
+    if (config_.normalizer_per_batch) {
+      if (sampler_.policies_.empty()) sampler_.policies_.assign(v_, policy_);
+      sampler_.pool_.ParallelFor(v_, [&](int i) { RunAlone(i); });
+      MergeStatistics();
+    } else {
+      RunLockstep();
     }
     Finish();
   }
 
  private:
+  // What one instance gathers in a batch besides the sample columns it owns.
+  struct Lane {
+    EpisodeRecord running;  // the episode in progress
+    double cost_discount = 1.0;
+    std::vector<std::pair<int64_t, EpisodeRecord>> episodes;  // (sample, episode) ended there
+    std::vector<std::pair<int64_t, NetVector>> bootstrap;     // (sample, normalized s_T)
+    // independent schedule only: the statistics it normalizes with (the run's plus its own
+    // observations so far) and its own observations' statistics alone
+    std::optional<RunningNormalizer> normalizer, own;
+    NetMatrix current, actions, outputs;
+    NetVector logp;
+  };
+
+  void RunLockstep() {
+    for (int i = 0; i < v_; ++i) Reset(i);
+    Eigen::MatrixXd normalized(spec_.obs_dim, v_);
+    NetMatrix current, actions, outputs;
+    NetVector logp;
+    for (int64_t t = 0; t < steps_; ++t) {
+      // the policy acts on every instance's observation at time step t: each is folded into
+      // the running statistics and normalized, then one batched pass samples the actions
+      for (int i = 0; i < v_; ++i) {
+        if (config_.normalize_obs) normalizer_.Update(RawObs(i));
+        Normalize(normalizer_, RawObs(i).data(), normalized.col(i).data());
+      }
+      current = normalized.cast<NetScalar>();
+      policy_.Sample(current, sampler_.action_rngs_, actions, logp, outputs);
+      for (int i = 0; i < v_; ++i) Store(i, t, current.col(i), actions.col(i), outputs.col(i), logp[i]);
+      sampler_.pool_.ParallelFor(v_, [&](int i) { Step(i); });
+      for (int i = 0; i < v_; ++i) Record(i, t, normalizer_);
+    }
+  }
+
+  // Instance i's whole segment on the calling thread.
+  void RunAlone(int i) {
+    Lane& lane = lanes_[i];
+    Policy<NetScalar>& policy = sampler_.policies_[i];
+    policy.params() = policy_.params();
+    lane.normalizer.emplace(normalizer_);
+    lane.own.emplace(spec_.obs_dim);
+    Eigen::VectorXd normalized(spec_.obs_dim);
+    Reset(i);
+    for (int64_t t = 0; t < steps_; ++t) {
+      if (config_.normalize_obs) {
+        lane.normalizer->Update(RawObs(i));
+        lane.own->Update(RawObs(i));
+      }
+      Normalize(*lane.normalizer, RawObs(i).data(), normalized.data());
+      lane.current = normalized.cast<NetScalar>();
+      policy.Sample(lane.current, std::span<Rng>(&sampler_.action_rngs_[i], 1), lane.actions, lane.logp, lane.outputs);
+      Store(i, t, lane.current.col(0), lane.actions.col(0), lane.outputs.col(0), lane.logp[0]);
+      Step(i);
+      Record(i, t, *lane.normalizer);
+    }
+  }
+
+  // The run's statistics after an independent batch: instance 0's (the run's plus its own
+  // observations, in order), then each other instance's own, in instance order. With one
+  // instance this is exactly the lockstep schedule's update.
+  void MergeStatistics() {
+    if (!config_.normalize_obs) return;
+    normalizer_ = *lanes_[0].normalizer;
+    for (int i = 1; i < v_; ++i) normalizer_.Merge(*lanes_[i].own);
+  }
+
   // Sizes the batch for N steps and empties its lists.
   void Clear() {
     const int64_t n = config_.steps_per_iteration;
     out_.obs.resize(spec_.obs_dim, n);
     out_.actions.resize(policy_.action_dim(), n);
+    out_.outputs.resize(policy_.layer_sizes().back(), n);
     out_.log_std = policy_.log_std();
     out_.logp.assign(n, 0.0);
     out_.rewards.assign(n, 0.0);
@@ -82,60 +154,59 @@ class Sampler::Batch {
     out_.partial.clear();
   }
 
+  std::span<const double> RawObs(int i) const { return {sampler_.raw_obs_.col(i).data(), size_t(spec_.obs_dim)}; }
+
   // Starts instance `i`'s next episode, its first observation in the raw buffer.
   void Reset(int i) {
     sampler_.envs_[i]->Reset(sampler_.reset_rngs_[i].NextU64(),
                              {sampler_.raw_obs_.col(i).data(), size_t(spec_.obs_dim)});
   }
 
-  void Normalize(const double* raw, double* dst) {
+  void Normalize(const RunningNormalizer& normalizer, const double* raw, double* dst) const {
     if (config_.normalize_obs) {
-      normalizer_.Normalize(std::span<const double>(raw, spec_.obs_dim), std::span<double>(dst, spec_.obs_dim));
+      normalizer.Normalize(std::span<const double>(raw, spec_.obs_dim), std::span<double>(dst, spec_.obs_dim));
     } else {
       std::copy(raw, raw + spec_.obs_dim, dst);
     }
   }
 
-  // The policy acts on every instance's observation at time step t: the observations are
-  // folded into the running statistics and normalized, the actions sampled and stored with
-  // their inputs, and clipped to the bounds for the environments.
-  void Act(int64_t t) {
-    for (int i = 0; i < v_; ++i) {
-      if (config_.normalize_obs) normalizer_.Update({sampler_.raw_obs_.col(i).data(), size_t(spec_.obs_dim)});
-      Normalize(sampler_.raw_obs_.col(i).data(), normalized_.col(i).data());
-    }
-    current_ = normalized_.cast<NetScalar>();
-    policy_.Sample(current_, sampler_.action_rngs_, actions_, logp_, outputs_);
-    if (t == 0) out_.outputs.resize(outputs_.rows(), config_.steps_per_iteration);
-    for (int i = 0; i < v_; ++i) {
-      const int64_t k = i * steps_ + t;
-      out_.obs.col(k) = current_.col(i);
-      out_.actions.col(k) = actions_.col(i);
-      out_.outputs.col(k) = outputs_.col(i);
-      out_.logp[k] = logp_[i];
-      for (int d = 0; d < spec_.action_dim; ++d) {
-        const double a = actions_(d, i);
-        sampler_.env_actions_(d, i) = box_ ? std::clamp(a, spec_.action_low[d], spec_.action_high[d]) : a;
-      }
-      sampler_.results_[i] =
-          srl_step_result{sampler_.next_obs_.col(i).data(), sampler_.metrics_.col(i).data(), 0.0, 0.0, 0, 0};
+  // Instance i's action at time step t: stored with its input, and clipped to the bounds
+  // for the environment.
+  template <typename Obs, typename Action, typename Output>
+  void Store(int i, int64_t t, const Obs& obs, const Action& action, const Output& output, NetScalar logp) {
+    const int64_t k = i * steps_ + t;
+    out_.obs.col(k) = obs;
+    out_.actions.col(k) = action;
+    out_.outputs.col(k) = output;
+    out_.logp[k] = logp;
+    for (int d = 0; d < spec_.action_dim; ++d) {
+      const double a = action(d);
+      sampler_.env_actions_(d, i) = box_ ? std::clamp(a, spec_.action_low[d], spec_.action_high[d]) : a;
     }
   }
 
+  void Step(int i) {
+    srl_step_result& r = sampler_.results_[i];
+    r = srl_step_result{sampler_.next_obs_.col(i).data(), sampler_.metrics_.col(i).data(), 0.0, 0.0, 0, 0};
+    sampler_.envs_[i]->Step({sampler_.env_actions_.col(i).data(), size_t(spec_.action_dim)}, r);
+  }
+
   // Instance i's step at time t: its reward, cost and metrics, how its episode goes on (a
-  // bootstrap observation where it is cut), and the next episode where it ended.
-  void Record(int i, int64_t t) {
+  // bootstrap observation, normalized by `normalizer`, where it is cut), and the next
+  // episode where it ended.
+  void Record(int i, int64_t t, const RunningNormalizer& normalizer) {
     const int64_t k = i * steps_ + t;
     const srl_step_result& r = sampler_.results_[i];
+    Lane& lane = lanes_[i];
     out_.rewards[k] = r.reward;
     out_.costs[k] = r.cost;
     if (record_metrics_) out_.metrics.col(k) = sampler_.metrics_.col(i).head(spec_.num_metrics);
-    EpisodeRecord& ep = running_[i];
+    EpisodeRecord& ep = lane.running;
     ep.ret += r.reward;
-    ep.cost_return += cost_discount_[i] * r.cost;
+    ep.cost_return += lane.cost_discount * r.cost;
     ep.cost_sum += r.cost;
     ++ep.length;
-    cost_discount_[i] *= config_.cost_gamma;
+    lane.cost_discount *= config_.cost_gamma;
     // the host enforces the spec's time limit whatever the plugin reports
     const bool truncated = !r.terminated && (r.truncated || ep.length >= spec_.time_limit);
     const bool ended = r.terminated || truncated;
@@ -145,30 +216,47 @@ class Sampler::Batch {
     } else if (truncated || last) {
       // a time limit or the batch's end: bootstrap from V(s_T)
       out_.ends[k] = StepEnd::kTruncated;
-      out_.bootstrap_steps.push_back(k);
       Eigen::VectorXd final_obs(spec_.obs_dim);
-      Normalize(sampler_.next_obs_.col(i).data(), final_obs.data());
-      bootstrap_.push_back(final_obs.cast<NetScalar>());
+      Normalize(normalizer, sampler_.next_obs_.col(i).data(), final_obs.data());
+      lane.bootstrap.emplace_back(k, final_obs.cast<NetScalar>());
     }
     out_.fates[k] = r.terminated ? EpisodeFate::kTerminated
                     : truncated  ? EpisodeFate::kTimeLimit
                     : last       ? EpisodeFate::kBatchEnd
                                  : EpisodeFate::kRunning;
     if (ended) {
-      out_.episodes.push_back(ep);
+      lane.episodes.emplace_back(k, ep);
       ep = EpisodeRecord{};
-      cost_discount_[i] = 1.0;
+      lane.cost_discount = 1.0;
       if (!last) Reset(i);
     } else {
       sampler_.raw_obs_.col(i) = sampler_.next_obs_.col(i);
-      if (last) out_.partial.push_back(ep);
     }
   }
 
-  // The bootstrap observations as one matrix, in the order of out.bootstrap_steps.
+  // The instances' lists joined in (time step, instance) order: the episodes, the bootstrap
+  // states as one matrix (in the order of out.bootstrap_steps), the episodes cut by the end.
   void Finish() {
-    out_.bootstrap_obs.resize(spec_.obs_dim, static_cast<Eigen::Index>(bootstrap_.size()));
-    for (size_t j = 0; j < bootstrap_.size(); ++j) out_.bootstrap_obs.col(j) = bootstrap_[j];
+    const auto by_time = [&](int64_t a, int64_t b) {
+      return std::pair(a % steps_, a / steps_) < std::pair(b % steps_, b / steps_);
+    };
+    std::vector<std::pair<int64_t, EpisodeRecord>> episodes;
+    std::vector<std::pair<int64_t, NetVector>> bootstrap;
+    for (Lane& lane : lanes_) {
+      episodes.insert(episodes.end(), lane.episodes.begin(), lane.episodes.end());
+      for (auto& b : lane.bootstrap) bootstrap.push_back(std::move(b));
+      if (lane.running.length > 0) out_.partial.push_back(lane.running);
+    }
+    std::sort(episodes.begin(), episodes.end(),
+              [&](const auto& a, const auto& b) { return by_time(a.first, b.first); });
+    std::sort(bootstrap.begin(), bootstrap.end(),
+              [&](const auto& a, const auto& b) { return by_time(a.first, b.first); });
+    for (const auto& [k, ep] : episodes) out_.episodes.push_back(ep);
+    out_.bootstrap_obs.resize(spec_.obs_dim, static_cast<Eigen::Index>(bootstrap.size()));
+    for (size_t j = 0; j < bootstrap.size(); ++j) {
+      out_.bootstrap_steps.push_back(bootstrap[j].first);
+      out_.bootstrap_obs.col(j) = bootstrap[j].second;
+    }
   }
 
   Sampler& sampler_;
@@ -181,12 +269,7 @@ class Sampler::Batch {
   const int v_;
   const int64_t steps_;
   const bool box_;
-  std::vector<EpisodeRecord> running_;
-  std::vector<double> cost_discount_;
-  std::vector<NetVector> bootstrap_;
-  Eigen::MatrixXd normalized_;
-  NetMatrix current_, actions_, outputs_;
-  NetVector logp_;
+  std::vector<Lane> lanes_;
 };
 
 void Sampler::Collect(Policy<NetScalar>& policy, RunningNormalizer& normalizer, bool record_metrics, Rollout& out) {

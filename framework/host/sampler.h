@@ -1,6 +1,7 @@
 // Collects one iteration's batch: V environment instances, each reset at the start of the
-// iteration and run for N/V steps, stepped on worker threads, with policy inference
-// batched across instances and observations normalized by the running statistics.
+// iteration and run for N/V steps on worker threads, observations normalized by the
+// running statistics: in lockstep with policy inference batched across instances, or
+// (normalizer_update per_batch) each instance on its own for the whole batch.
 #ifndef SRL_HOST_SAMPLER_H_
 #define SRL_HOST_SAMPLER_H_
 
@@ -50,7 +51,7 @@ class Sampler {
 
   const srl_env_spec& spec() const { return envs_.front()->spec(); }
 
-  // Runs the policy for one batch, updating `normalizer` with every observation acted on;
+  // Runs the policy for one batch, folding every observation acted on into `normalizer`;
   // keeps the env's per-step metrics in out.metrics when `record_metrics`.
   void Collect(Policy<NetScalar>& policy, RunningNormalizer& normalizer, bool record_metrics, Rollout& out);
   std::vector<std::string> metric_names() const { return envs_.front()->metric_names(); }
@@ -68,6 +69,8 @@ class Sampler {
   std::vector<std::unique_ptr<EnvInstance>> envs_;
   std::vector<Rng> reset_rngs_, action_rngs_;
   ThreadPool pool_;
+  // per-instance policy copies of the independent schedule (normalizer_update per_batch)
+  std::vector<Policy<NetScalar>> policies_;
   // per-instance step buffers, allocated once
   Eigen::MatrixXd raw_obs_, next_obs_, metrics_, env_actions_;
   std::vector<srl_step_result> results_;

@@ -177,5 +177,34 @@ TEST(NormalizerTest, RestoredStateContinuesIdentically) {
   EXPECT_EQ(a.std(), b.std());
 }
 
+TEST(NormalizerTest, MergedPartsMatchOneSequentialPass) {
+  constexpr int kDim = 4;
+  const auto rows = RandomRows(900, kDim, 11);
+  // three parts of unequal size, one empty: run statistics, then two batches
+  RunningNormalizer whole(kDim), merged(kDim), second(kDim), empty(kDim), third(kDim);
+  for (int k = 0; k < 900; ++k) whole.Update(rows[k]);
+  for (int k = 0; k < 500; ++k) merged.Update(rows[k]);
+  for (int k = 500; k < 530; ++k) second.Update(rows[k]);
+  for (int k = 530; k < 900; ++k) third.Update(rows[k]);
+  merged.Merge(second);
+  merged.Merge(empty);
+  merged.Merge(third);
+  EXPECT_EQ(merged.count(), 900);
+  const TwoPass expected = Direct(rows, kDim);
+  const std::vector<double> std = merged.std();
+  for (int i = 0; i < kDim; ++i) {
+    EXPECT_NEAR(merged.mean()[i], expected.mean[i], 1e-10 * std::max(1.0, std::abs(expected.mean[i])))
+        << "dimension " << i;
+    EXPECT_NEAR(std[i], expected.std[i], 1e-9 * expected.std[i]) << "dimension " << i;
+    EXPECT_NEAR(std[i], whole.std()[i], 1e-9 * expected.std[i]) << "dimension " << i;
+  }
+  // into an empty one: a copy
+  RunningNormalizer fresh(kDim);
+  fresh.Merge(whole);
+  EXPECT_EQ(fresh.count(), whole.count());
+  EXPECT_EQ(fresh.mean(), whole.mean());
+  EXPECT_EQ(fresh.std(), whole.std());
+}
+
 }  // namespace
 }  // namespace srl

@@ -103,6 +103,32 @@ TEST(Pipeline, HopperIsDeterministicAcrossThreadCounts) {
   EXPECT_EQ(summary["cost_gamma"], 1.0);
 }
 
+// normalizer_update per_batch: each instance samples its whole segment on its own, so the
+// thread count changes nothing; with one instance it is the per-step schedule exactly.
+TEST(Pipeline, PerBatchNormalizerSamplesInstancesIndependently) {
+  TempDir dir;
+  const std::string hopper = "--algo focops --env hopper_speed --set num_envs=2" + kShort;
+  const std::string per_batch = "--set normalizer_update=per_batch ";
+  ASSERT_EQ(RunCli(hopper + per_batch + "--set threads=1 --out '" + (dir / "one") + "'").code, 0);
+  ASSERT_EQ(RunCli(hopper + per_batch + "--set threads=2 --out '" + (dir / "two") + "'").code, 0);
+  ASSERT_EQ(RunCli(hopper + "--set threads=2 --out '" + (dir / "per-step") + "'").code, 0);
+  EXPECT_EQ(ProgressWithoutTime(dir / "one"), ProgressWithoutTime(dir / "two"));
+  EXPECT_EQ(SummaryWithoutTime(dir / "one"), SummaryWithoutTime(dir / "two"));
+  // two instances see other statistics than under the shared per-step update
+  EXPECT_NE(ProgressWithoutTime(dir / "one"), ProgressWithoutTime(dir / "per-step"));
+
+  // more instances than threads: contiguous chunks of instances per worker
+  const std::string cartsafe = "--algo ppo --env cartsafe --set num_envs=4" + kShort + per_batch;
+  ASSERT_EQ(RunCli(cartsafe + "--set threads=1 --out '" + (dir / "cs-one") + "'").code, 0);
+  ASSERT_EQ(RunCli(cartsafe + "--set threads=3 --out '" + (dir / "cs-three") + "'").code, 0);
+  EXPECT_EQ(ProgressWithoutTime(dir / "cs-one"), ProgressWithoutTime(dir / "cs-three"));
+
+  const std::string single = "--algo ppo --env cartsafe --seed 2" + kShort;
+  ASSERT_EQ(RunCli(single + "--out '" + (dir / "single-step") + "'").code, 0);
+  ASSERT_EQ(RunCli(single + per_batch + "--out '" + (dir / "single-batch") + "'").code, 0);
+  EXPECT_EQ(ProgressWithoutTime(dir / "single-step"), ProgressWithoutTime(dir / "single-batch"));
+}
+
 TEST(Pipeline, ResumeReproducesAnUninterruptedRun) {
   TempDir dir;
   const std::string args =
