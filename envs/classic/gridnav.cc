@@ -19,6 +19,7 @@ sdk::EnvSpec MakeSpec(const nlohmann::json& config) {
   const int size = config.at("grid_size").get<int>();
   sdk::EnvSpec spec;
   spec.obs_dim = size * size;
+  spec.obs_kind = SRL_OBS_ONE_HOT;
   spec.action_kind = SRL_SPACE_DISCRETE;
   spec.num_actions = 4;
   spec.time_limit = config.at("time_limit").get<int>();

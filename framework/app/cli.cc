@@ -18,6 +18,7 @@
 #include "framework/experiment/leaderboard.h"
 #include "framework/host/checkpoint.h"
 #include "framework/host/config_schema.h"
+#include "framework/host/env_instance.h"
 #include "framework/host/error.h"
 #include "framework/host/host_config.h"
 #include "framework/host/json_file.h"
@@ -233,6 +234,20 @@ void PrintSchema(const json& schema) {
   }
 }
 
+// An environment's spec under its default settings, in one line.
+std::string SpecLine(const host::ComponentRef& ref, const json& schema) {
+  const host::EnvInstance env(ref, host::ResolveConfig(schema, json::object(), ref.component->name));
+  const srl_env_spec& s = env.spec();
+  const std::string obs = host::OneHotObservations(s) ? "one-hot over " + std::to_string(s.obs_dim) + " states"
+                                                      : std::to_string(s.obs_dim) + " values";
+  const std::string actions = s.action_kind == SRL_SPACE_BOX ? "box of " + std::to_string(s.action_dim)
+                                                             : "discrete, " + std::to_string(s.num_actions);
+  char limits[96];
+  std::snprintf(limits, sizeof limits, "cost limit %g at gamma_c %g", s.default_cost_limit, s.default_cost_gamma);
+  return "spec with the defaults: observations " + obs + "; actions " + actions + "; time limit " +
+         std::to_string(s.time_limit) + "; " + limits + "; cost '" + host::CostLabel(s) + "'";
+}
+
 int Describe(const std::string& name, bool as_json, const host::PluginRegistry& registry) {
   json schema;
   std::string title;
@@ -247,6 +262,7 @@ int Describe(const std::string& name, bool as_json, const host::PluginRegistry& 
             ref.plugin->info->name + " " + ref.plugin->info->version + " (" + ref.plugin->path.string() +
             "): " + (ref.component->description ? ref.component->description : "") + "\nsettings: --set " + scope +
             ".key=value";
+    if (scope == "env") title += "\n" + SpecLine(ref, schema);
   }
   if (as_json) {
     std::printf("%s\n", schema.dump(2).c_str());

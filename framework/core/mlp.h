@@ -1,5 +1,7 @@
 // A tanh multilayer perceptron over a flat parameter array: forward, backward
-// (reverse mode) and Jacobian-vector product (forward mode). Batches are columns.
+// (reverse mode) and Jacobian-vector product (forward mode). Batches are columns. With
+// one-hot inputs the first layer is an embedding lookup: the same mathematics as the
+// dense product, at the cost of one column per sample.
 #ifndef SRL_CORE_MLP_H_
 #define SRL_CORE_MLP_H_
 
@@ -18,17 +20,20 @@ class Mlp {
 
   // Activations of the last Forward, reused by Backward and Jvp; allocated once per size.
   struct Workspace {
-    std::vector<Matrix> activations;  // activations[l] is (sizes[l] x B); [0] is the input
+    std::vector<Matrix> activations;  // activations[l] is (sizes[l] x B); [0] is the input (empty when one-hot)
+    std::vector<Eigen::Index> hot;    // one-hot inputs: the index of each column's 1
     Matrix delta;
     Matrix delta_next;
     Matrix tangent;
     Matrix tangent_next;
   };
 
-  // Layer sizes {in, hidden..., out}; tanh after every layer but the last.
-  explicit Mlp(std::vector<int> sizes);
+  // Layer sizes {in, hidden..., out}; tanh after every layer but the last. With
+  // `one_hot_input` every input column must be one-hot (Forward throws otherwise).
+  explicit Mlp(std::vector<int> sizes, bool one_hot_input = false);
 
   int input_dim() const { return sizes_.front(); }
+  bool one_hot_input() const { return one_hot_input_; }
   int output_dim() const { return sizes_.back(); }
   const std::vector<int>& sizes() const { return sizes_; }
   // Length of the flat parameter array: per layer W (out x in, column-major), then b.
@@ -48,7 +53,11 @@ class Mlp {
   void Jvp(const T* params, const T* dparams, Workspace& ws, Matrix& dout) const;
 
  private:
+  // The first layer's pre-activation: W x, or W's columns at the inputs' indices.
+  void FirstLayer(const Eigen::Map<const Matrix>& w, const Eigen::Ref<const Matrix>& x, Workspace& ws) const;
+
   std::vector<int> sizes_;
+  bool one_hot_input_;
   std::vector<int64_t> offsets_;  // start of layer l's W; its b follows W
   int64_t num_params_ = 0;
 };

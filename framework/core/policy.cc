@@ -21,14 +21,17 @@ Eigen::Matrix<T, Eigen::Dynamic, 1> LogSoftmax(const Col& logits) {
 }  // namespace
 
 template <typename T>
-Policy<T>::Policy(ActionKind kind, int obs_dim, int action_size, const std::vector<int>& hidden, T init_log_std)
+Policy<T>::Policy(ActionKind kind, int obs_dim, int action_size, const std::vector<int>& hidden, T init_log_std,
+                  bool one_hot_obs)
     : kind_(kind),
-      net_([&] {
-        std::vector<int> sizes{obs_dim};
-        sizes.insert(sizes.end(), hidden.begin(), hidden.end());
-        sizes.push_back(action_size);
-        return sizes;
-      }()),
+      net_(
+          [&] {
+            std::vector<int> sizes{obs_dim};
+            sizes.insert(sizes.end(), hidden.begin(), hidden.end());
+            sizes.push_back(action_size);
+            return sizes;
+          }(),
+          one_hot_obs),
       init_log_std_(init_log_std),
       theta_(net_.num_params() + (kind == ActionKind::kGaussian ? action_size : 0), T(0)) {}
 

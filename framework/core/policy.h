@@ -28,7 +28,9 @@ class Policy {
   };
 
   // Gaussian: `action_size` is the action dimension; Categorical: the number of actions.
-  Policy(ActionKind kind, int obs_dim, int action_size, const std::vector<int>& hidden, T init_log_std);
+  // With `one_hot_obs` every observation column must be one-hot (see Mlp).
+  Policy(ActionKind kind, int obs_dim, int action_size, const std::vector<int>& hidden, T init_log_std,
+         bool one_hot_obs = false);
 
   ActionKind kind() const { return kind_; }
   int obs_dim() const { return net_.input_dim(); }

@@ -19,9 +19,9 @@ std::vector<int> CriticSizes(int obs_dim, const HostConfig& c) {
 
 }  // namespace
 
-Critics::Critics(int obs_dim, const HostConfig& config)
+Critics::Critics(int obs_dim, bool one_hot_obs, const HostConfig& config)
     : config_(config),
-      net_(CriticSizes(obs_dim, config)),
+      net_(CriticSizes(obs_dim, config), one_hot_obs),
       value_params_(net_.num_params()),
       cost_value_params_(net_.num_params()),
       value_optimizer_(net_.num_params()),

@@ -23,9 +23,10 @@ struct Estimates {
 
 class Critics {
  public:
-  // Both critics of `obs_dim` inputs and the configured hidden sizes, initialized from the
-  // run seed's "value_init" and "cost_value_init" streams.
-  Critics(int obs_dim, const HostConfig& config);
+  // Both critics of `obs_dim` inputs (one-hot with `one_hot_obs`, see Mlp) and the
+  // configured hidden sizes, initialized from the run seed's "value_init" and
+  // "cost_value_init" streams.
+  Critics(int obs_dim, bool one_hot_obs, const HostConfig& config);
 
   // GAE over the batch's per-instance segments, of the reward (`cost` false) or the cost.
   Estimates Estimate(const Rollout& batch, bool cost, double gamma);

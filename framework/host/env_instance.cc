@@ -59,6 +59,17 @@ void CheckEnvSpec(const srl_env_spec& s, const std::string& name) {
   }
   const std::string label = CostLabel(s);
   if (!IsPlainName(label)) throw invalid("cost_label '" + label + "' " + kPlainNameRule);
+  if (s.struct_size >= offsetof(srl_env_spec, obs_kind) + sizeof(s.obs_kind)) {
+    const int32_t kind = s.obs_kind;
+    if (kind != SRL_OBS_VECTOR && kind != SRL_OBS_ONE_HOT) {
+      throw invalid("obs_kind " + std::to_string(kind) + " is neither SRL_OBS_VECTOR nor SRL_OBS_ONE_HOT");
+    }
+  }
+}
+
+bool OneHotObservations(const srl_env_spec& spec) {
+  return spec.struct_size >= offsetof(srl_env_spec, obs_kind) + sizeof(spec.obs_kind) &&
+         spec.obs_kind == SRL_OBS_ONE_HOT;
 }
 
 std::string CostLabel(const srl_env_spec& spec) {
@@ -77,15 +88,33 @@ void EnvInstance::CheckFinite(const char* what, std::span<const double> values) 
   }
 }
 
+void EnvInstance::CheckObservation(std::span<const double> obs) const {
+  CheckFinite("observation", obs);
+  if (!OneHotObservations(spec_)) return;
+  size_t ones = 0;
+  for (size_t i = 0; i < obs.size(); ++i) {
+    if (obs[i] == 1.0) {
+      ++ones;
+    } else if (obs[i] != 0.0) {
+      throw Error(env_.Describe() + " declares one-hot observations but returned " + std::to_string(obs[i]) +
+                  " at element " + std::to_string(i));
+    }
+  }
+  if (ones != 1) {
+    throw Error(env_.Describe() + " declares one-hot observations but returned one with " + std::to_string(ones) +
+                " ones");
+  }
+}
+
 void EnvInstance::Reset(uint64_t seed, std::span<double> obs) {
   env_.Check("reset", env_.api().reset(env_.handle(), seed, obs.data(), env_.err()));
-  CheckFinite("observation", obs);
+  CheckObservation(obs);
 }
 
 void EnvInstance::Step(std::span<const double> action, srl_step_result& result) {
   env_.Check("step",
              env_.api().step(env_.handle(), action.data(), static_cast<int32_t>(action.size()), &result, env_.err()));
-  CheckFinite("observation", std::span<const double>(result.obs, spec_.obs_dim));
+  CheckObservation(std::span<const double>(result.obs, spec_.obs_dim));
   CheckFinite("reward", std::span<const double>(&result.reward, 1));
   CheckFinite("cost", std::span<const double>(&result.cost, 1));
   CheckFinite("metric", std::span<const double>(result.metrics, spec_.num_metrics));

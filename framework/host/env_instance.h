@@ -1,5 +1,6 @@
 // The host's side of one environment instance: owns the plugin's object, checks every
-// status, and refuses non-finite observations, rewards, costs and metrics.
+// status, and refuses non-finite observations, rewards, costs and metrics, and observations
+// that are not one-hot where the spec declares them so.
 #ifndef SRL_HOST_ENV_INSTANCE_H_
 #define SRL_HOST_ENV_INSTANCE_H_
 
@@ -31,17 +32,22 @@ class EnvInstance {
 
  private:
   void CheckFinite(const char* what, std::span<const double> values) const;
+  void CheckObservation(std::span<const double> obs) const;
 
   PluginObject<srl_env_api, srl_env> env_;
   srl_env_spec spec_{};
 };
 
 // Throws Error naming the first field of environment `name`'s spec that is out of its
-// range (sizes, action bounds, default limit and discount, metric names, cost label).
+// range (sizes, action bounds, default limit and discount, metric names, cost label,
+// observation kind).
 void CheckEnvSpec(const srl_env_spec& spec, const std::string& name);
 
 // The spec's cost label: "default" when the plugin gave none (NULL, or ABI 1.0 or 1.1).
 std::string CostLabel(const srl_env_spec& spec);
+
+// True when the spec declares one-hot observations (SRL_OBS_ONE_HOT, ABI 1.5).
+bool OneHotObservations(const srl_env_spec& spec);
 
 }  // namespace srl::host
 

@@ -20,6 +20,7 @@ const nlohmann::json& HostSchema() {
     "truncation": {"type": "string", "default": "bootstrap", "choices": ["bootstrap", "terminal"], "doc": "time-limit truncation bootstraps V(s_T) or is treated as terminal (FOCOPS reference code)"},
     "normalize_obs": {"type": "boolean", "default": true, "doc": "running mean/std observation normalization"},
     "normalizer_update": {"type": "string", "default": "per_step", "choices": ["per_step", "per_batch"], "doc": "per_step: one set of statistics, updated after every step of every instance (the reference's); per_batch: each instance adds its own observations to a copy, merged in instance order after the batch, so that each worker thread runs its instances for the whole batch"},
+    "embedding_lookup": {"type": "boolean", "default": true, "doc": "with one-hot observations (an environment's obs_kind, ABI 1.5) that reach the networks as they are (normalize_obs false), the networks' first layer is an embedding lookup; false: the dense product (the same mathematics, to float rounding)"},
     "obs_clip": {"type": "number", "default": 5, "min": 0, "doc": "clip of normalized observations"},
     "obs_std_floor": {"type": "number", "default": 0.01, "min": 0, "doc": "floor of the normalizer's std (0: none; a dimension without spread is then only centred)"},
     "policy_lr": {"type": "number", "default": 0.0003, "min": 0, "doc": "Adam learning rate of the policy service's optimizer"},
@@ -55,6 +56,7 @@ HostConfig HostConfig::FromJson(const nlohmann::json& c, double env_cost_limit, 
   h.truncation_bootstrap = c.at("truncation") == "bootstrap";
   h.normalize_obs = c.at("normalize_obs");
   h.normalizer_per_batch = c.at("normalizer_update") == "per_batch";
+  h.embedding_lookup = c.at("embedding_lookup");
   h.obs_clip = c.at("obs_clip");
   h.obs_std_floor = c.at("obs_std_floor");
   h.policy_lr = c.at("policy_lr");

@@ -28,6 +28,7 @@ struct HostConfig {
   bool truncation_bootstrap;
   bool normalize_obs;
   bool normalizer_per_batch;  // normalizer_update "per_batch": instances sampled independently
+  bool embedding_lookup;
   double obs_clip;
   double obs_std_floor;
   double policy_lr;

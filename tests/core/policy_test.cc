@@ -4,13 +4,16 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <ostream>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "framework/core/adam.h"
 #include "framework/core/mlp.h"
 #include "srl/sdk/rng.h"
 
@@ -501,6 +504,59 @@ TEST(PolicySampleTest, SampleLogProbMatchesEvaluateAndIsReproducible) {
     pi.Evaluate(obs, actions, outputs, pi.log_std(), eval_logp.data(), nullptr, nullptr);
     for (int j = 0; j < kN; ++j) EXPECT_NEAR(logp[j], eval_logp[j], 1e-12) << "column " << j;
   }
+}
+
+// One-hot observations through an embedding lookup: the same mathematics as the dense
+// product, in float as the host runs it. Both policies start from the same parameters and
+// take the same Adam steps on gradients of logp and KL over a batch in which states repeat
+// (so the embedding's gradient sums several samples into one column); the parameters stay
+// equal to float rounding, and so do the Fisher-vector products.
+TEST(PolicyOneHotTest, EmbeddingLookupMatchesTheDenseProduct) {
+  using PolicyF = Policy<float>;
+  constexpr int kStates = 25, kActions = 4, kSamples = 64;
+  PolicyF dense(ActionKind::kCategorical, kStates, kActions, {16, 16}, 0.0f);
+  PolicyF lookup(ActionKind::kCategorical, kStates, kActions, {16, 16}, 0.0f, /*one_hot_obs=*/true);
+  Rng rng(5);
+  dense.Initialize(rng);
+  for (float& p : dense.params()) p += 0.3f * static_cast<float>(rng.Normal());
+  lookup.params() = dense.params();
+  PolicyF::Matrix obs = PolicyF::Matrix::Zero(kStates, kSamples), actions(1, kSamples);
+  for (int j = 0; j < kSamples; ++j) {
+    obs(static_cast<Eigen::Index>(rng.Below(kStates / 2)), j) = 1.0f;  // half the states, each ~5 times
+    actions(0, j) = static_cast<float>(rng.Below(kActions));
+  }
+  const PolicyF::Snapshot old = dense.Distribution(obs);
+  std::vector<float> dlogp(kSamples), dkl(kSamples, 0.5f);
+  for (float& c : dlogp) c = static_cast<float>(rng.Normal());
+  Adam<float> dense_adam(dense.num_params()), lookup_adam(lookup.num_params());
+  std::vector<float> dense_grad(dense.num_params()), lookup_grad(lookup.num_params());
+  for (int step = 0; step < 5; ++step) {
+    std::vector<float> dense_logp(kSamples), lookup_logp(kSamples);
+    dense.Evaluate(obs, actions, old.outputs, old.log_std, dense_logp.data(), nullptr, nullptr);
+    lookup.Evaluate(obs, actions, old.outputs, old.log_std, lookup_logp.data(), nullptr, nullptr);
+    for (int j = 0; j < kSamples; ++j) EXPECT_NEAR(dense_logp[j], lookup_logp[j], 1e-5f) << "step " << step;
+    dense.Backward(obs, actions, old.outputs, old.log_std, dlogp.data(), dkl.data(), dense_grad.data());
+    lookup.Backward(obs, actions, old.outputs, old.log_std, dlogp.data(), dkl.data(), lookup_grad.data());
+    for (int64_t i = 0; i < dense.num_params(); ++i) {
+      ASSERT_TRUE(Close(dense_grad[i], lookup_grad[i], 1e-5, 1e-6)) << "step " << step << " parameter " << i;
+    }
+    dense_adam.Step(dense.params().data(), dense_grad.data(), 1e-2);
+    lookup_adam.Step(lookup.params().data(), lookup_grad.data(), 1e-2);
+  }
+  for (int64_t i = 0; i < dense.num_params(); ++i) {
+    EXPECT_NEAR(dense.params()[i], lookup.params()[i], 1e-5f) << "parameter " << i;
+  }
+  std::vector<float> v(dense.num_params()), dense_fvp(v.size()), lookup_fvp(v.size());
+  for (float& x : v) x = static_cast<float>(rng.Normal());
+  lookup.params() = dense.params();
+  dense.FisherVectorProduct(obs, v.data(), dense_fvp.data());
+  lookup.FisherVectorProduct(obs, v.data(), lookup_fvp.data());
+  for (size_t i = 0; i < v.size(); ++i) EXPECT_TRUE(Close(dense_fvp[i], lookup_fvp[i], 1e-4, 1e-6)) << i;
+  // a column that is not one-hot is refused, not looked up
+  obs(0, 0) = 0.5f;
+  std::vector<float> logp(kSamples);
+  EXPECT_THROW(lookup.Evaluate(obs, actions, old.outputs, old.log_std, logp.data(), nullptr, nullptr),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -122,6 +122,7 @@ TEST(Cli, InvalidEnvironmentSpecsAreRefusedNamingTheField) {
       {"repeated_metric", "metric_names[1] 'speed' is repeated"},
       {"unsafe_metric_name", "metric_names[0] 'speed,cost' is not a plain name"},
       {"unsafe_cost_label", "cost_label 'speed limit' is not a plain name"},
+      {"unknown_obs_kind", "obs_kind 7 is neither SRL_OBS_VECTOR nor SRL_OBS_ONE_HOT"},
   };
   for (const auto& [defect, message] : cases) {
     SCOPED_TRACE(defect);
@@ -130,6 +131,11 @@ TEST(Cli, InvalidEnvironmentSpecsAreRefusedNamingTheField) {
   }
   TempDir dir;  // the same plugin with a valid spec trains
   EXPECT_EQ(RunCli(kBadDir + "--algo ppo --env bad_spec" + kSmall + "--out '" + (dir / "run") + "'").code, 0);
+  // the host checks what a one-hot spec promises on every observation: the run stops
+  const CliResult r = RunCli(kBadDir + "--algo ppo --env bad_spec --set env.defect=not_one_hot" + kSmall + "--out '" +
+                             (dir / "hot") + "'");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("declares one-hot observations but returned one with 0 ones"), std::string::npos) << r.err;
 }
 
 // User-written JSON is read strictly, and list and count options take exactly what they say.
@@ -321,6 +327,10 @@ TEST(Cli, DescribeShowsSchemaAndDefaults) {
   EXPECT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("grid_size"), std::string::npos);
   EXPECT_NE(r.out.find("25"), std::string::npos);
+  EXPECT_NE(r.out.find("observations one-hot over 625 states; actions discrete, 4; time limit 200"), std::string::npos)
+      << r.out;
+  r = RunCli("describe hopper_speed");
+  EXPECT_NE(r.out.find("observations 11 values; actions box of 3; time limit 1000"), std::string::npos) << r.out;
   r = RunCli("describe ppo --json");
   EXPECT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("\"clip\""), std::string::npos);

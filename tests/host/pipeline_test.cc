@@ -6,6 +6,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "cli_runner.h"
 
@@ -127,6 +129,31 @@ TEST(Pipeline, PerBatchNormalizerSamplesInstancesIndependently) {
   ASSERT_EQ(RunCli(single + "--out '" + (dir / "single-step") + "'").code, 0);
   ASSERT_EQ(RunCli(single + per_batch + "--out '" + (dir / "single-batch") + "'").code, 0);
   EXPECT_EQ(ProgressWithoutTime(dir / "single-step"), ProgressWithoutTime(dir / "single-batch"));
+}
+
+// GridNav declares one-hot observations: without normalization the networks' first layer is
+// an embedding lookup. The first batch is the same (the lookup's forward pass gives the
+// dense product's bits); the updates agree to float rounding.
+TEST(Pipeline, EmbeddingLookupFollowsTheDenseProduct) {
+  TempDir dir;
+  const std::string common = "--algo focops --env gridnav --set normalize_obs=false" + kShort;
+  ASSERT_EQ(RunCli(common + "--out '" + (dir / "lookup") + "'").code, 0);
+  ASSERT_EQ(RunCli(common + "--set embedding_lookup=false --out '" + (dir / "dense") + "'").code, 0);
+  const auto read = [&](const char* name) {
+    std::vector<json> rows;
+    std::ifstream in(dir.path() / name / "progress.jsonl");
+    for (std::string line; std::getline(in, line);) rows.push_back(json::parse(line));
+    return rows;
+  };
+  const std::vector<json> lookup = read("lookup"), dense = read("dense");
+  ASSERT_EQ(lookup.size(), 4u);
+  ASSERT_EQ(dense.size(), 4u);
+  EXPECT_EQ(lookup[0]["Metrics/EpRet"], dense[0]["Metrics/EpRet"]);
+  EXPECT_EQ(lookup[0]["Train/CostReturn"], dense[0]["Train/CostReturn"]);
+  for (const char* key : {"Train/KL", "Train/Entropy", "Loss/Value", "Loss/CostValue"}) {
+    const double a = lookup[0][key], b = dense[0][key];
+    EXPECT_NEAR(a, b, 1e-4 * std::abs(b)) << key;
+  }
 }
 
 TEST(Pipeline, ResumeReproducesAnUninterruptedRun) {

@@ -32,7 +32,8 @@ srl_status Create(const char*, const char* config, srl_env** out, srl_error*) {
 void Destroy(srl_env* env) { delete reinterpret_cast<BadSpec*>(env); }
 srl_status Spec(const srl_env* env, srl_env_spec* s, srl_error*) {
   const std::string& d = reinterpret_cast<const BadSpec*>(env)->defect;
-  *s = srl_env_spec{sizeof(srl_env_spec), 3, SRL_SPACE_BOX, 2, 0, kLow, kHigh, 100, 5.0, 0.99, 1, kNames, nullptr};
+  *s = srl_env_spec{sizeof(srl_env_spec), 3, SRL_SPACE_BOX, 2, 0, kLow, kHigh, 100, 5.0, 0.99, 1, kNames, nullptr,
+                    SRL_OBS_VECTOR};
   if (d == "negative_metrics") s->num_metrics = -3;
   if (d == "null_metric_name") s->num_metrics = 2;
   if (d == "inverted_bounds") s->action_high = kInverted;
@@ -43,6 +44,9 @@ srl_status Spec(const srl_env* env, srl_env_spec* s, srl_error*) {
   if (d == "repeated_metric") s->num_metrics = 2, s->metric_names = kRepeated;
   if (d == "unsafe_metric_name") s->metric_names = kUnsafe;
   if (d == "unsafe_cost_label") s->cost_label = "speed limit";
+  if (d == "unknown_obs_kind") s->obs_kind = 7;
+  // declared one-hot, observes zeros
+  if (d == "not_one_hot") s->obs_kind = SRL_OBS_ONE_HOT;
   return SRL_OK;
 }
 srl_status Reset(srl_env*, uint64_t, double* obs, srl_error*) {
@@ -60,7 +64,7 @@ const srl_component kComponents[] = {{"bad_spec", "reports the spec defect its c
                                       R"json({"defect": {"type": "string", "default": "none",
              "choices": ["none", "negative_metrics", "null_metric_name", "inverted_bounds", "non_finite_bounds",
                          "non_finite_limit", "gamma_above_one", "zero_obs", "repeated_metric",
-                         "unsafe_metric_name", "unsafe_cost_label"],
+                         "unsafe_metric_name", "unsafe_cost_label", "unknown_obs_kind", "not_one_hot"],
              "doc": "which field of the spec is wrong"}})json"}};
 const srl_env_api kApi = {sizeof(srl_env_api), &Create, &Destroy, &Spec, &Reset, &Step, /*render=*/nullptr};
 

@@ -16,6 +16,11 @@ typedef enum srl_space_kind {
   SRL_SPACE_DISCRETE = 2 /* one integer in [0, n), passed as a double */
 } srl_space_kind;
 
+typedef enum srl_obs_kind {
+  SRL_OBS_VECTOR = 0, /* real vector */
+  SRL_OBS_ONE_HOT = 1 /* one of obs_dim states: a 1 at its index, 0 elsewhere */
+} srl_obs_kind;
+
 /* What an instance observes and accepts. Arrays are owned by the instance and valid
  * until it is destroyed. */
 typedef struct srl_env_spec {
@@ -35,6 +40,10 @@ typedef struct srl_env_spec {
    * MuJoCo speed tasks' two conventions). Results are grouped by it, since returns under
    * different costs are not comparable. NULL, or a plugin of ABI 1.0 or 1.1: "default". */
   const char* cost_label;
+  /* ABI 1.5: SRL_OBS_ONE_HOT declares that every observation is one-hot (the host checks
+   * it), so that a network's first layer can be an embedding lookup with the same
+   * mathematics. 0, or a plugin of ABI 1.0 to 1.4: SRL_OBS_VECTOR. */
+  int32_t obs_kind;
 } srl_env_spec;
 
 /* One transition. `obs` and `metrics` point to caller-owned arrays of obs_dim and

@@ -1,7 +1,6 @@
 /* srl_plugin.h: the one entry point every safe-rl-bench plugin exports, and the
- * versioned descriptor it returns. Plain C, stable across compilers. ABI version 1.2
- * (1.1 appended the raw advantages to srl_batch, 1.2 the cost label to srl_env_spec;
- * docs/abi.md keeps the history). */
+ * versioned descriptor it returns. Plain C, stable across compilers. ABI version 1.5
+ * (every minor version appended fields; docs/abi.md keeps the history). */
 #ifndef SRL_ABI_SRL_PLUGIN_H_
 #define SRL_ABI_SRL_PLUGIN_H_
 
@@ -14,7 +13,7 @@ extern "C" {
 
 /* The host refuses a plugin whose major differs or whose minor is newer than these. */
 #define SRL_ABI_VERSION_MAJOR 1
-#define SRL_ABI_VERSION_MINOR 4
+#define SRL_ABI_VERSION_MINOR 5
 
 /* Name of the symbol the host looks up in every plugin library. */
 #define SRL_ENTRY_SYMBOL "srl_get_plugin_info"

@@ -29,6 +29,7 @@ struct EnvSpec {
   double default_cost_gamma = 0.99;
   std::vector<std::string> metric_names;
   std::string cost_label;  // what the cost measures (srl_env_spec::cost_label); empty: "default"
+  srl_obs_kind obs_kind = SRL_OBS_VECTOR;
 };
 
 // The result of one step of the dynamics; the adapter adds truncation.
@@ -75,7 +76,8 @@ class Environment {
                         spec_.default_cost_gamma,
                         static_cast<int32_t>(metric_ptrs_.size()),
                         metric_ptrs_.data(),
-                        spec_.cost_label.empty() ? nullptr : spec_.cost_label.c_str()};
+                        spec_.cost_label.empty() ? nullptr : spec_.cost_label.c_str(),
+                        spec_.obs_kind};
   }
 
   // Steps taken in the current episode; -1 before the first reset.
