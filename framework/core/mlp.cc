@@ -43,14 +43,18 @@ void Mlp<T>::FirstLayer(const Eigen::Map<const Matrix>& w, const Eigen::Ref<cons
   ws.activations[0].resize(0, 0);
   ws.hot.resize(static_cast<size_t>(x.cols()));
   a.resize(w.rows(), x.cols());
+  // vectorized reductions instead of a branch per element: a column of values >= 0 with
+  // sum 1 and sum of squares 1 has exactly one nonzero, a 1; its index is sum_i i x_i
+  const Eigen::Matrix<T, 1, Eigen::Dynamic> position =
+      Eigen::Matrix<T, 1, Eigen::Dynamic>::LinSpaced(x.rows(), T(0), static_cast<T>(x.rows() - 1));
   for (Eigen::Index j = 0; j < x.cols(); ++j) {
-    Eigen::Index k = -1;
-    for (Eigen::Index i = 0; i < x.rows(); ++i) {
-      if (x(i, j) == T(0)) continue;
-      if (x(i, j) != T(1) || k >= 0) throw std::invalid_argument("Mlp input column is not one-hot");
-      k = i;
+    const auto col = x.col(j);
+    const T at = position * col;
+    const Eigen::Index k = static_cast<Eigen::Index>(at);
+    if (col.minCoeff() < T(0) || col.sum() != T(1) || col.squaredNorm() != T(1) || static_cast<T>(k) != at ||
+        col(k) != T(1)) {
+      throw std::invalid_argument("Mlp input column is not one-hot");
     }
-    if (k < 0) throw std::invalid_argument("Mlp input column is not one-hot");
     ws.hot[static_cast<size_t>(j)] = k;
     a.col(j) = w.col(k);
   }
