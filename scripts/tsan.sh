@@ -12,4 +12,4 @@ cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=None -DSRL_NATIVE=OFF -DS
   "-DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=thread" "-DCMAKE_MODULE_LINKER_FLAGS=-fsanitize=thread"
 cmake --build "$build_dir" --parallel "$(nproc)" --target pipeline_test
 export TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1
-"$build_dir/tests/host/pipeline_test" --gtest_filter='*Thread*:*Hopper*'
+"$build_dir/tests/host/pipeline_test" --gtest_filter='*Thread*:*Hopper*:*PerBatch*'
