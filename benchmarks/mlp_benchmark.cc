@@ -36,6 +36,15 @@ void BM_MlpTrainStep(benchmark::State& state) {
     x.setZero();
     for (int j = 0; j < kBatch; ++j) x(static_cast<Eigen::Index>(rng.Below(static_cast<uint64_t>(in))), j) = T(1);
   }
+  if constexpr (kInput == Input::kOneHotLookup) {  // the lookup takes each column's state index
+    Matrix index(1, kBatch);
+    for (int j = 0; j < kBatch; ++j) {
+      Eigen::Index k = 0;
+      x.col(j).maxCoeff(&k);
+      index(0, j) = static_cast<T>(k);
+    }
+    x = index;
+  }
   for (int64_t i = 0; i < dout.size(); ++i) dout.data()[i] = static_cast<T>(rng.Normal() / kBatch);
   typename srl::Mlp<T>::Workspace ws;
 

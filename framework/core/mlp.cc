@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace srl {
 
@@ -40,20 +41,15 @@ void Mlp<T>::FirstLayer(const Eigen::Map<const Matrix>& w, const Eigen::Ref<cons
     a.noalias() = w * ws.activations[0];
     return;
   }
+  if (x.rows() != 1) throw std::invalid_argument("Mlp one-hot input needs one row of state indices");
   ws.activations[0].resize(0, 0);
   ws.hot.resize(static_cast<size_t>(x.cols()));
   a.resize(w.rows(), x.cols());
-  // vectorized reductions instead of a branch per element: a column of values >= 0 with
-  // sum 1 and sum of squares 1 has exactly one nonzero, a 1; its index is sum_i i x_i
-  const Eigen::Matrix<T, 1, Eigen::Dynamic> position =
-      Eigen::Matrix<T, 1, Eigen::Dynamic>::LinSpaced(x.rows(), T(0), static_cast<T>(x.rows() - 1));
   for (Eigen::Index j = 0; j < x.cols(); ++j) {
-    const auto col = x.col(j);
-    const T at = position * col;
-    const Eigen::Index k = static_cast<Eigen::Index>(at);
-    if (col.minCoeff() < T(0) || col.sum() != T(1) || col.squaredNorm() != T(1) || static_cast<T>(k) != at ||
-        col(k) != T(1)) {
-      throw std::invalid_argument("Mlp input column is not one-hot");
+    const T index = x(0, j);
+    const auto k = static_cast<Eigen::Index>(index);
+    if (!(index >= T(0) && index < static_cast<T>(w.cols())) || static_cast<T>(k) != index) {
+      throw std::invalid_argument("Mlp one-hot input has a state index outside [0, " + std::to_string(w.cols()) + ")");
     }
     ws.hot[static_cast<size_t>(j)] = k;
     a.col(j) = w.col(k);

@@ -1,7 +1,8 @@
 // A tanh multilayer perceptron over a flat parameter array: forward, backward
 // (reverse mode) and Jacobian-vector product (forward mode). Batches are columns. With
-// one-hot inputs the first layer is an embedding lookup: the same mathematics as the
-// dense product, at the cost of one column per sample.
+// one-hot inputs, given as state indices, the first layer is an embedding lookup: the
+// mathematics of the dense product with the one-hot vectors, at the cost of one column per
+// sample.
 #ifndef SRL_CORE_MLP_H_
 #define SRL_CORE_MLP_H_
 
@@ -21,7 +22,7 @@ class Mlp {
   // Activations of the last Forward, reused by Backward and Jvp; allocated once per size.
   struct Workspace {
     std::vector<Matrix> activations;  // activations[l] is (sizes[l] x B); [0] is the input (empty when one-hot)
-    std::vector<Eigen::Index> hot;    // one-hot inputs: the index of each column's 1
+    std::vector<Eigen::Index> hot;    // one-hot inputs: each column's state index
     Matrix delta;
     Matrix delta_next;
     Matrix tangent;
@@ -29,7 +30,8 @@ class Mlp {
   };
 
   // Layer sizes {in, hidden..., out}; tanh after every layer but the last. With
-  // `one_hot_input` every input column must be one-hot (Forward throws otherwise).
+  // `one_hot_input` the input x is (1 x B): column j holds the index in [0, in) of the 1
+  // in sample j's one-hot vector (Forward throws std::invalid_argument otherwise).
   explicit Mlp(std::vector<int> sizes, bool one_hot_input = false);
 
   int input_dim() const { return sizes_.front(); }
@@ -43,7 +45,8 @@ class Mlp {
   // output weights scaled by `output_scale` and output biases 0.
   void Initialize(Rng& rng, T output_scale, T* params) const;
 
-  // x is (in x B); returns the output (out x B), held in `ws`.
+  // x is (in x B), or (1 x B) state indices with one-hot inputs; returns the output
+  // (out x B), held in `ws`.
   const Matrix& Forward(const T* params, const Eigen::Ref<const Matrix>& x, Workspace& ws) const;
 
   // After Forward: adds d(sum(dout .* out))/dparams into `grad` (num_params values).

@@ -28,7 +28,7 @@ class Policy {
   };
 
   // Gaussian: `action_size` is the action dimension; Categorical: the number of actions.
-  // With `one_hot_obs` every observation column must be one-hot (see Mlp).
+  // With `one_hot_obs` observations are state indices, one row (see Mlp's one-hot input).
   Policy(ActionKind kind, int obs_dim, int action_size, const std::vector<int>& hidden, T init_log_std,
          bool one_hot_obs = false);
 

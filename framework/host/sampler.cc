@@ -9,6 +9,10 @@
 
 namespace srl::host {
 
+bool StateIndexInputs(const srl_env_spec& spec, const HostConfig& config) {
+  return OneHotObservations(spec) && !config.normalize_obs && config.embedding_lookup;
+}
+
 Sampler::Sampler(const ComponentRef& env, const nlohmann::json& env_config, const HostConfig& config)
     : config_(config), pool_(std::min(config.threads, config.num_envs)) {
   for (int i = 0; i < config.num_envs; ++i) {
@@ -23,6 +27,7 @@ Sampler::Sampler(const ComponentRef& env, const nlohmann::json& env_config, cons
     action_rngs_.push_back(Rng::Stream(config.seed, "action", i));
   }
   const srl_env_spec& s = spec();
+  state_indices_ = StateIndexInputs(s, config);
   const int v = config.num_envs;
   raw_obs_.resize(s.obs_dim, v);
   next_obs_.resize(s.obs_dim, v);
@@ -56,6 +61,7 @@ class Sampler::Batch {
         v_(config_.num_envs),
         steps_(config_.steps_per_iteration / v_),
         box_(spec_.action_kind == SRL_SPACE_BOX),
+        input_rows_(sampler.state_indices_ ? 1 : spec_.obs_dim),
         lanes_(v_) {}
 
   void Run() {
@@ -87,16 +93,20 @@ class Sampler::Batch {
   void RunLockstep() {
     for (int i = 0; i < v_; ++i) Reset(i);
     Eigen::MatrixXd normalized(spec_.obs_dim, v_);
-    NetMatrix current, actions, outputs;
+    NetMatrix current(input_rows_, v_), actions, outputs;
     NetVector logp;
     for (int64_t t = 0; t < steps_; ++t) {
       // the policy acts on every instance's observation at time step t: each is folded into
       // the running statistics and normalized, then one batched pass samples the actions
       for (int i = 0; i < v_; ++i) {
         if (config_.normalize_obs) normalizer_.Update(RawObs(i));
-        Normalize(normalizer_, RawObs(i).data(), normalized.col(i).data());
+        if (sampler_.state_indices_) {
+          current(0, i) = StateIndex(RawObs(i).data());
+        } else {
+          Normalize(normalizer_, RawObs(i).data(), normalized.col(i).data());
+        }
       }
-      current = normalized.cast<NetScalar>();
+      if (!sampler_.state_indices_) current = normalized.cast<NetScalar>();
       policy_.Sample(current, sampler_.action_rngs_, actions, logp, outputs);
       for (int i = 0; i < v_; ++i) Store(i, t, current.col(i), actions.col(i), outputs.col(i), logp[i]);
       sampler_.pool_.ParallelFor(v_, [&](int i) { Step(i); });
@@ -111,15 +121,13 @@ class Sampler::Batch {
     policy.params() = policy_.params();
     lane.normalizer.emplace(normalizer_);
     lane.own.emplace(spec_.obs_dim);
-    Eigen::VectorXd normalized(spec_.obs_dim);
     Reset(i);
     for (int64_t t = 0; t < steps_; ++t) {
       if (config_.normalize_obs) {
         lane.normalizer->Update(RawObs(i));
         lane.own->Update(RawObs(i));
       }
-      Normalize(*lane.normalizer, RawObs(i).data(), normalized.data());
-      lane.current = normalized.cast<NetScalar>();
+      lane.current = NetworkInput(*lane.normalizer, RawObs(i).data());
       policy.Sample(lane.current, std::span<Rng>(&sampler_.action_rngs_[i], 1), lane.actions, lane.logp, lane.outputs);
       Store(i, t, lane.current.col(0), lane.actions.col(0), lane.outputs.col(0), lane.logp[0]);
       Step(i);
@@ -139,7 +147,7 @@ class Sampler::Batch {
   // Sizes the batch for N steps and empties its lists.
   void Clear() {
     const int64_t n = config_.steps_per_iteration;
-    out_.obs.resize(spec_.obs_dim, n);
+    out_.obs.resize(input_rows_, n);
     out_.actions.resize(policy_.action_dim(), n);
     out_.outputs.resize(policy_.layer_sizes().back(), n);
     out_.log_std = policy_.log_std();
@@ -160,6 +168,19 @@ class Sampler::Batch {
   void Reset(int i) {
     sampler_.envs_[i]->Reset(sampler_.reset_rngs_[i].NextU64(),
                              {sampler_.raw_obs_.col(i).data(), size_t(spec_.obs_dim)});
+  }
+
+  // The position of the 1 in a one-hot observation (the instance checked that it is one).
+  NetScalar StateIndex(const double* raw) const {
+    return static_cast<NetScalar>(std::find(raw, raw + spec_.obs_dim, 1.0) - raw);
+  }
+
+  // An observation as the networks take it: its state index, or normalized by `normalizer`.
+  NetVector NetworkInput(const RunningNormalizer& normalizer, const double* raw) const {
+    if (sampler_.state_indices_) return NetVector::Constant(1, StateIndex(raw));
+    Eigen::VectorXd normalized(spec_.obs_dim);
+    Normalize(normalizer, raw, normalized.data());
+    return normalized.cast<NetScalar>();
   }
 
   void Normalize(const RunningNormalizer& normalizer, const double* raw, double* dst) const {
@@ -216,9 +237,7 @@ class Sampler::Batch {
     } else if (truncated || last) {
       // a time limit or the batch's end: bootstrap from V(s_T)
       out_.ends[k] = StepEnd::kTruncated;
-      Eigen::VectorXd final_obs(spec_.obs_dim);
-      Normalize(normalizer, sampler_.next_obs_.col(i).data(), final_obs.data());
-      lane.bootstrap.emplace_back(k, final_obs.cast<NetScalar>());
+      lane.bootstrap.emplace_back(k, NetworkInput(normalizer, sampler_.next_obs_.col(i).data()));
     }
     out_.fates[k] = r.terminated ? EpisodeFate::kTerminated
                     : truncated  ? EpisodeFate::kTimeLimit
@@ -252,7 +271,7 @@ class Sampler::Batch {
     std::sort(bootstrap.begin(), bootstrap.end(),
               [&](const auto& a, const auto& b) { return by_time(a.first, b.first); });
     for (const auto& [k, ep] : episodes) out_.episodes.push_back(ep);
-    out_.bootstrap_obs.resize(spec_.obs_dim, static_cast<Eigen::Index>(bootstrap.size()));
+    out_.bootstrap_obs.resize(input_rows_, static_cast<Eigen::Index>(bootstrap.size()));
     for (size_t j = 0; j < bootstrap.size(); ++j) {
       out_.bootstrap_steps.push_back(bootstrap[j].first);
       out_.bootstrap_obs.col(j) = bootstrap[j].second;
@@ -269,6 +288,7 @@ class Sampler::Batch {
   const int v_;
   const int64_t steps_;
   const bool box_;
+  const int input_rows_;  // of a network input: obs_dim, or 1 for a state index
   std::vector<Lane> lanes_;
 };
 

@@ -31,7 +31,7 @@ enum class EpisodeFate : uint8_t { kRunning, kTerminated, kTimeLimit, kBatchEnd 
 
 // A batch, sample index i = env * (N / V) + t, so each instance's steps are contiguous.
 struct Rollout {
-  NetMatrix obs;      // obs_dim x N, normalized as the policy saw them
+  NetMatrix obs;      // obs_dim x N, normalized as the policy saw them; 1 x N state indices with StateIndexInputs
   NetMatrix actions;  // action_dim x N, as sampled (before clipping to bounds)
   NetMatrix outputs;  // distribution outputs at sampling time
   NetVector log_std;  // Gaussian log-std at sampling time
@@ -39,11 +39,17 @@ struct Rollout {
   std::vector<StepEnd> ends;
   std::vector<EpisodeFate> fates;
   Eigen::MatrixXd metrics;               // num_metrics x N, the env's per-step metrics; only when recorded
-  NetMatrix bootstrap_obs;               // normalized s_T of each kTruncated step, in order
+  NetMatrix bootstrap_obs;               // s_T of each kTruncated step as the networks take it, in order
   std::vector<int64_t> bootstrap_steps;  // the sample each column of bootstrap_obs belongs to
   std::vector<EpisodeRecord> episodes;   // episodes that ended inside the batch
   std::vector<EpisodeRecord> partial;    // episodes cut by the batch's end
 };
+
+// True when the networks take state indices instead of observation vectors: the
+// environment declares one-hot observations (obs_kind, ABI 1.5), they reach the networks
+// unnormalized (normalize_obs false) and embedding_lookup is on. The batch then holds one
+// row, the index of each observation's 1, and the networks' first layer is a lookup.
+bool StateIndexInputs(const srl_env_spec& spec, const HostConfig& config);
 
 class Sampler {
  public:
@@ -68,6 +74,7 @@ class Sampler {
   const HostConfig& config_;
   std::vector<std::unique_ptr<EnvInstance>> envs_;
   std::vector<Rng> reset_rngs_, action_rngs_;
+  bool state_indices_ = false;  // StateIndexInputs
   ThreadPool pool_;
   // per-instance policy copies of the independent schedule (normalizer_update per_batch)
   std::vector<Policy<NetScalar>> policies_;

@@ -41,12 +41,6 @@ int PolicyEpochs(const nlohmann::json& stats, int otherwise) {
   return static_cast<int>(epochs);
 }
 
-// The networks take one-hot inputs (an embedding lookup) where the observations they see are
-// the environment's one-hot vectors themselves.
-bool OneHotInputs(const srl_env_spec& spec, const HostConfig& c) {
-  return OneHotObservations(spec) && !c.normalize_obs && c.embedding_lookup;
-}
-
 double Seconds(std::chrono::steady_clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
 }  // namespace
@@ -60,9 +54,10 @@ Trainer::Trainer(const RunSetup& setup, RunPaths paths)
       policy_(
           KindOf(sampler_.spec()), sampler_.spec().obs_dim,
           KindOf(sampler_.spec()) == ActionKind::kGaussian ? sampler_.spec().action_dim : sampler_.spec().num_actions,
-          config_.hidden_sizes, static_cast<NetScalar>(config_.init_log_std), OneHotInputs(sampler_.spec(), config_)),
+          config_.hidden_sizes, static_cast<NetScalar>(config_.init_log_std),
+          StateIndexInputs(sampler_.spec(), config_)),
       policy_optimizer_(policy_.num_params()),
-      critics_(sampler_.spec().obs_dim, OneHotInputs(sampler_.spec(), config_), config_),
+      critics_(sampler_.spec().obs_dim, StateIndexInputs(sampler_.spec(), config_), config_),
       normalizer_(sampler_.spec().obs_dim, config_.obs_std_floor, config_.obs_clip),
       algo_rng_(Rng::Stream(config_.seed, "algorithm")),
       server_(policy_, policy_optimizer_, algo_rng_) {

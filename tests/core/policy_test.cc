@@ -506,8 +506,9 @@ TEST(PolicySampleTest, SampleLogProbMatchesEvaluateAndIsReproducible) {
   }
 }
 
-// One-hot observations through an embedding lookup: the same mathematics as the dense
-// product, in float as the host runs it. Both policies start from the same parameters and
+// One-hot observations as state indices through an embedding lookup: the same mathematics
+// as the dense product with the one-hot vectors, in float as the host runs it. Both
+// policies start from the same parameters and
 // take the same Adam steps on gradients of logp and KL over a batch in which states repeat
 // (so the embedding's gradient sums several samples into one column); the parameters stay
 // equal to float rounding, and so do the Fisher-vector products.
@@ -520,9 +521,11 @@ TEST(PolicyOneHotTest, EmbeddingLookupMatchesTheDenseProduct) {
   dense.Initialize(rng);
   for (float& p : dense.params()) p += 0.3f * static_cast<float>(rng.Normal());
   lookup.params() = dense.params();
-  PolicyF::Matrix obs = PolicyF::Matrix::Zero(kStates, kSamples), actions(1, kSamples);
+  PolicyF::Matrix obs = PolicyF::Matrix::Zero(kStates, kSamples), index(1, kSamples), actions(1, kSamples);
   for (int j = 0; j < kSamples; ++j) {
-    obs(static_cast<Eigen::Index>(rng.Below(kStates / 2)), j) = 1.0f;  // half the states, each ~5 times
+    const auto state = static_cast<Eigen::Index>(rng.Below(kStates / 2));  // half the states, each ~5 times
+    obs(state, j) = 1.0f;
+    index(0, j) = static_cast<float>(state);
     actions(0, j) = static_cast<float>(rng.Below(kActions));
   }
   const PolicyF::Snapshot old = dense.Distribution(obs);
@@ -533,10 +536,10 @@ TEST(PolicyOneHotTest, EmbeddingLookupMatchesTheDenseProduct) {
   for (int step = 0; step < 5; ++step) {
     std::vector<float> dense_logp(kSamples), lookup_logp(kSamples);
     dense.Evaluate(obs, actions, old.outputs, old.log_std, dense_logp.data(), nullptr, nullptr);
-    lookup.Evaluate(obs, actions, old.outputs, old.log_std, lookup_logp.data(), nullptr, nullptr);
+    lookup.Evaluate(index, actions, old.outputs, old.log_std, lookup_logp.data(), nullptr, nullptr);
     for (int j = 0; j < kSamples; ++j) EXPECT_NEAR(dense_logp[j], lookup_logp[j], 1e-5f) << "step " << step;
     dense.Backward(obs, actions, old.outputs, old.log_std, dlogp.data(), dkl.data(), dense_grad.data());
-    lookup.Backward(obs, actions, old.outputs, old.log_std, dlogp.data(), dkl.data(), lookup_grad.data());
+    lookup.Backward(index, actions, old.outputs, old.log_std, dlogp.data(), dkl.data(), lookup_grad.data());
     for (int64_t i = 0; i < dense.num_params(); ++i) {
       ASSERT_TRUE(Close(dense_grad[i], lookup_grad[i], 1e-5, 1e-6)) << "step " << step << " parameter " << i;
     }
@@ -550,11 +553,17 @@ TEST(PolicyOneHotTest, EmbeddingLookupMatchesTheDenseProduct) {
   for (float& x : v) x = static_cast<float>(rng.Normal());
   lookup.params() = dense.params();
   dense.FisherVectorProduct(obs, v.data(), dense_fvp.data());
-  lookup.FisherVectorProduct(obs, v.data(), lookup_fvp.data());
+  lookup.FisherVectorProduct(index, v.data(), lookup_fvp.data());
   for (size_t i = 0; i < v.size(); ++i) EXPECT_TRUE(Close(dense_fvp[i], lookup_fvp[i], 1e-4, 1e-6)) << i;
-  // a column that is not one-hot is refused, not looked up
-  obs(0, 0) = 0.5f;
+  // an index outside the states, or between two, is refused, and so is a one-hot vector
   std::vector<float> logp(kSamples);
+  for (float bad : {-1.0f, 25.0f, 2.5f}) {
+    PolicyF::Matrix wrong = index;
+    wrong(0, 3) = bad;
+    EXPECT_THROW(lookup.Evaluate(wrong, actions, old.outputs, old.log_std, logp.data(), nullptr, nullptr),
+                 std::invalid_argument)
+        << bad;
+  }
   EXPECT_THROW(lookup.Evaluate(obs, actions, old.outputs, old.log_std, logp.data(), nullptr, nullptr),
                std::invalid_argument);
 }
