@@ -16,9 +16,11 @@ For each build given as LABEL=BUILD_DIR, in the order given, on the same machine
   physics for the same env steps on one thread (srl_raw_physics, measured before and after
   each build's runs), with the final return and cost of each.
 
-Writes one JSON record (default results/perf.json).
+Writes one JSON record (default results/perf.json); `--table FILE` prints a record's
+markdown tables instead of measuring.
 
 Usage: python3 benchmarks/perf_goals.py before=/path/to/old/build after=build [--iterations 500] [--out FILE]
+       python3 benchmarks/perf_goals.py --table results/perf.json
 """
 import argparse
 import json
@@ -151,12 +153,57 @@ def measure_build(label, build, iterations, scratch):
     return out
 
 
+def markdown(record):
+    """The record's figures as markdown tables, builds as columns."""
+    labels = list(record["builds"])
+    builds = [record["builds"][label] for label in labels]
+    head = "| | " + " | ".join(labels) + " |\n|---|" + "---|" * len(labels)
+    lines = ["FOCOPS, 100 iterations x 2048 steps, one thread: CPU s (wall s), and the reference's CPU s "
+             "over this build's.", "", head]
+    for key, name in (("cartsafe", "CartSafe"), ("gridnav", "GridNav (defaults: normalized, dense)"),
+                      ("gridnav_unnormalized", "GridNav, `normalize_obs=false`")):
+        cells = []
+        for b in builds:
+            f = b["discrete_100_iterations"][key]
+            cells.append(f"{f['cpu_s']:.2f} ({f['wall_s']:.2f}): **{f['speedup_over_reference_cpu']:.1f}x** "
+                         f"of {f['reference_cpu_s']:.0f} s")
+        lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    lines += ["", "CartSafe, a checkpoint after every iteration against one every 1000 (per 100 iterations):", "",
+              head]
+    for key, name in (("wall_s_difference", "wall s it adds"), ("cpu_s_difference", "CPU s it adds")):
+        lines.append(f"| {name} | " + " | ".join(f"{b['cartsafe_checkpoint_cost'][key]:.3f}" for b in builds) + " |")
+    calls = sorted({c for b in builds for c in b["cartsafe_checkpoint_cost"]["file_call_seconds_under_strace"]})
+    for call in calls:
+        lines.append(f"| `{call}` s (strace -T) | " + " | ".join(
+            f"{b['cartsafe_checkpoint_cost']['file_call_seconds_under_strace'].get(call, 0.0):.3f}" for b in builds) +
+            " |")
+    lines += ["", "The default job (FOCOPS, hopper_speed, 500 iterations): wall s, CPU s, x the one-thread physics "
+              "floor measured before and after the build's runs, final return and cost.", "",
+              "| build | run | wall s | CPU s | sampling s | update s | floor s (before, after) | x floor | "
+              "return | cost |", "|---|---|---|---|---|---|---|---|---|---|"]
+    for label, b in zip(labels, builds):
+        job = b["default_job"]
+        floors = ", ".join(f"{f['physics_s']:.1f}" for f in job["raw_physics_before_after"])
+        for name, r in job["runs"].items():
+            lines.append(f"| {label} | {name} | {r['wall_s']:.1f} | {r['cpu_s']:.1f} | {r['rollout_s']:.1f} | "
+                         f"{r['update_s']:.1f} | {floors} | **{r['ratio_to_one_thread_floor']:.3f}** | "
+                         f"{r['final_return']:.1f} | {r['final_cost']:.2f} |")
+    return "\n".join(lines)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("builds", nargs="+", help="LABEL=BUILD_DIR, measured in this order")
+    parser.add_argument("builds", nargs="*", help="LABEL=BUILD_DIR, measured in this order")
     parser.add_argument("--iterations", type=int, default=500, help="iterations of the default job")
     parser.add_argument("--out", default="results/perf.json")
+    parser.add_argument("--table", metavar="FILE", help="print FILE's markdown tables and exit")
     args = parser.parse_args()
+    if args.table:
+        with open(args.table) as f:
+            print(markdown(json.load(f)))
+        return
+    if not args.builds:
+        sys.exit("error: give at least one LABEL=BUILD_DIR")
     builds = [b.split("=", 1) for b in args.builds]
     if any(len(b) != 2 for b in builds):
         sys.exit("error: give each build as LABEL=BUILD_DIR")
