@@ -33,11 +33,14 @@ class Critics {
 
   // Fits the value critic to `returns` and the cost critic to `cost_returns` with `epochs`
   // passes of minibatches each at learning rate `lr`; returns their final mean squared errors.
+  // The minibatch stream serves the value critic's passes, then the cost critic's. With
+  // `parallel` the two fits run at once on two threads, the cost critic starting from the
+  // stream as the value critic's passes leave it, so the results are the same bits.
   struct Losses {
     double value = 0.0, cost_value = 0.0;
   };
   Losses Fit(const Rollout& batch, const std::vector<double>& returns, const std::vector<double>& cost_returns,
-             int epochs, double lr);
+             int epochs, double lr, bool parallel);
 
   // The state a checkpoint keeps.
   AlignedVector<NetScalar>& value_params() { return value_params_; }
@@ -47,14 +50,15 @@ class Critics {
   Rng& minibatch_rng() { return minibatch_rng_; }
 
  private:
-  double FitOne(AlignedVector<NetScalar>& params, Adam<NetScalar>& optimizer, const Rollout& batch,
-                const std::vector<double>& targets, int epochs, double lr);
+  double FitOne(AlignedVector<NetScalar>& params, Adam<NetScalar>& optimizer, Mlp<NetScalar>::Workspace& workspace,
+                Rng& minibatch_rng, const Rollout& batch, const std::vector<double>& targets, int epochs,
+                double lr) const;
 
   const HostConfig& config_;
   Mlp<NetScalar> net_;
   AlignedVector<NetScalar> value_params_, cost_value_params_;
   Adam<NetScalar> value_optimizer_, cost_value_optimizer_;
-  Mlp<NetScalar>::Workspace workspace_;
+  Mlp<NetScalar>::Workspace workspace_, cost_workspace_;
   Rng minibatch_rng_;
 };
 

@@ -10,7 +10,7 @@ const nlohmann::json& HostSchema() {
     "iterations": {"type": "integer", "default": 500, "min": 1, "max": 100000000, "doc": "policy updates K"},
     "steps_per_iteration": {"type": "integer", "default": 2048, "min": 1, "max": 10000000, "doc": "environment steps N per batch"},
     "num_envs": {"type": "integer", "default": 1, "min": 1, "max": 4096, "doc": "environment instances V; each runs N/V steps per iteration from a reset"},
-    "threads": {"type": "integer", "default": 1, "min": 1, "max": 256, "doc": "worker threads: they step the environments (with normalizer_update per_batch each runs its instances for the whole batch), and a second one fits the critics beside the policy update"},
+    "threads": {"type": "integer", "default": 1, "min": 1, "max": 256, "doc": "worker threads: they step the environments (with normalizer_update per_batch each runs its instances for the whole batch), and a second one fits the critics beside the policy update (critic_schedule fixed) or one critic beside the other after it (policy_epochs)"},
     "hidden_sizes": {"type": "integer_array", "default": [64, 64], "min": 1, "max": 4096, "doc": "hidden layer widths of the policy and both critics"},
     "init_log_std": {"type": "number", "default": -0.5, "min": -20, "max": 5, "doc": "initial log-std of a Gaussian policy"},
     "gamma": {"type": "number", "default": 0.99, "min": 0, "max": 1, "doc": "reward discount"},

@@ -148,18 +148,19 @@ double Trainer::BatchCostReturn() const {
 Trainer::UpdateOutcome Trainer::Update(const BatchEstimates& e, double cost_return, double lr_scale) {
   UpdateOutcome out;
   const double critic_lr = config_.critic_lr * lr_scale;
-  const auto fit_critics = [&](int epochs) {
-    out.losses = critics_.Fit(rollout_, e.reward.targets, e.cost.targets, epochs, critic_lr);
+  const auto fit_critics = [&](int epochs, bool parallel) {
+    out.losses = critics_.Fit(rollout_, e.reward.targets, e.cost.targets, epochs, critic_lr, parallel);
   };
   // The critics and the policy update are independent given the advantages. With a fixed
-  // schedule and a second thread the critics are fitted beside the update (the results are
-  // the same either way); following the policy's epochs, they are fitted after it.
+  // schedule and a second thread the critics are fitted beside the update; following the
+  // policy's epochs, they are fitted after it, then with a second thread the two critics at
+  // once. The results are the same bits either way.
   std::future<void> critics;
   if (!config_.critic_follows_policy) {
     if (config_.threads > 1) {
-      critics = std::async(std::launch::async, fit_critics, config_.critic_epochs);
+      critics = std::async(std::launch::async, fit_critics, config_.critic_epochs, false);
     } else {
-      fit_critics(config_.critic_epochs);
+      fit_critics(config_.critic_epochs, false);
     }
   }
 
@@ -185,7 +186,7 @@ Trainer::UpdateOutcome Trainer::Update(const BatchEstimates& e, double cost_retu
     throw;
   }
   if (critics.valid()) critics.get();
-  if (config_.critic_follows_policy) fit_critics(PolicyEpochs(out.stats, config_.critic_epochs));
+  if (config_.critic_follows_policy) fit_critics(PolicyEpochs(out.stats, config_.critic_epochs), config_.threads > 1);
   server_.BatchMeans(out.kl, out.entropy);
   return out;
 }
