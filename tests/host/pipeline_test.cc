@@ -31,6 +31,17 @@ json SummaryWithoutTime(const fs::path& run) {
   return s;
 }
 
+// Trains `common + a` and `common + b` into dir/<name>-a and dir/<name>-b and expects the
+// same progress rows.
+void ExpectSameProgress(const TempDir& dir, const std::string& name, const std::string& common, const std::string& a,
+                        const std::string& b) {
+  SCOPED_TRACE(name);
+  const std::string first = dir / (name + "-a"), second = dir / (name + "-b");
+  ASSERT_EQ(RunCli(common + a + " --out '" + first + "'").code, 0);
+  ASSERT_EQ(RunCli(common + b + " --out '" + second + "'").code, 0);
+  EXPECT_EQ(ProgressWithoutTime(first), ProgressWithoutTime(second));
+}
+
 TEST(Pipeline, WritesACompleteRunDirectory) {
   TempDir dir;
   const fs::path run = dir / "run";
@@ -80,18 +91,14 @@ TEST(Pipeline, SameSeedGivesIdenticalProgress) {
 TEST(Pipeline, ThreadCountDoesNotChangeResults) {
   TempDir dir;
   const std::string common = "--algo ppo --env cartsafe --set num_envs=4" + kShort;
-  ASSERT_EQ(RunCli(common + "--set threads=1 --out '" + (dir / "one") + "'").code, 0);
-  ASSERT_EQ(RunCli(common + "--set threads=2 --out '" + (dir / "two") + "'").code, 0);
-  EXPECT_EQ(ProgressWithoutTime(dir / "one"), ProgressWithoutTime(dir / "two"));
+  // the critics follow the policy's epochs: after the update, one beside the other
+  ExpectSameProgress(dir, "policy-epochs", common, "--set threads=1", "--set threads=2");
   // the fixed critic schedule fits the critics on the second thread beside the update
-  const std::string fixed = common + "--set critic_schedule=fixed ";
-  ASSERT_EQ(RunCli(fixed + "--set threads=1 --out '" + (dir / "fixed-one") + "'").code, 0);
-  ASSERT_EQ(RunCli(fixed + "--set threads=2 --out '" + (dir / "fixed-two") + "'").code, 0);
-  EXPECT_EQ(ProgressWithoutTime(dir / "fixed-one"), ProgressWithoutTime(dir / "fixed-two"));
+  ExpectSameProgress(dir, "fixed", common + "--set critic_schedule=fixed ", "--set threads=1", "--set threads=2");
 }
 
 // The MuJoCo plugin through the whole pipeline: FOCOPS's Gaussian path on hopper_speed with
-// the indicator cost, the same bits with one thread and with two (critics beside the update).
+// the indicator cost, the same bits with one thread and with two (one critic beside the other).
 TEST(Pipeline, HopperIsDeterministicAcrossThreadCounts) {
   TempDir dir;
   const std::string common = "--algo focops --env hopper_speed --set env.cost=indicator --set num_envs=2" + kShort;
@@ -120,15 +127,9 @@ TEST(Pipeline, PerBatchNormalizerSamplesInstancesIndependently) {
   EXPECT_NE(ProgressWithoutTime(dir / "one"), ProgressWithoutTime(dir / "per-step"));
 
   // more instances than threads: contiguous chunks of instances per worker
-  const std::string cartsafe = "--algo ppo --env cartsafe --set num_envs=4" + kShort + per_batch;
-  ASSERT_EQ(RunCli(cartsafe + "--set threads=1 --out '" + (dir / "cs-one") + "'").code, 0);
-  ASSERT_EQ(RunCli(cartsafe + "--set threads=3 --out '" + (dir / "cs-three") + "'").code, 0);
-  EXPECT_EQ(ProgressWithoutTime(dir / "cs-one"), ProgressWithoutTime(dir / "cs-three"));
-
-  const std::string single = "--algo ppo --env cartsafe --seed 2" + kShort;
-  ASSERT_EQ(RunCli(single + "--out '" + (dir / "single-step") + "'").code, 0);
-  ASSERT_EQ(RunCli(single + per_batch + "--out '" + (dir / "single-batch") + "'").code, 0);
-  EXPECT_EQ(ProgressWithoutTime(dir / "single-step"), ProgressWithoutTime(dir / "single-batch"));
+  ExpectSameProgress(dir, "chunks", "--algo ppo --env cartsafe --set num_envs=4" + kShort + per_batch,
+                     "--set threads=1", "--set threads=3");
+  ExpectSameProgress(dir, "one-instance", "--algo ppo --env cartsafe --seed 2" + kShort, "", per_batch);
 }
 
 // GridNav declares one-hot observations: without normalization the networks' first layer is
