@@ -11,8 +11,9 @@ For each build given as LABEL=BUILD_DIR, in the order given, on the same machine
 - What a checkpoint after every iteration costs on CartSafe: the same run with
   `checkpoint_every` beyond the run, and the time the checkpoint's file calls take (strace -T).
 - The default job, `safe-rl-bench --algo focops --env hopper_speed` (500 iterations), with
-  one thread, and, where the build has `normalizer_update`, with two threads sampling two
-  instances (`threads=2 num_envs=2 normalizer_update=per_batch`), against bare mj_step
+  one thread, with two (the same results: one instance, the second thread for the critics),
+  and, where the build has `normalizer_update`, with two threads sampling two instances
+  (`threads=2 num_envs=2 normalizer_update=per_batch`), against bare mj_step
   physics for the same env steps on one thread (srl_raw_physics, measured before and after
   each build's runs), with the final return and cost of each.
 
@@ -133,7 +134,7 @@ def measure_build(label, build, iterations, scratch):
     default = ["train", "--algo", "focops", "--env", "hopper_speed", "--iterations", str(iterations)]
     floors = [raw_physics(physics, "hopper", env_steps)]
     jobs = {}
-    configurations = [("threads=1", ["--set", "threads=1"])]
+    configurations = [("threads=1", ["--set", "threads=1"]), ("threads=2", ["--set", "threads=2"])]
     if has_host_key(binary, "normalizer_update"):
         configurations.append(("threads=2,num_envs=2,per_batch",
                                ["--set", "threads=2", "--set", "num_envs=2", "--set", "normalizer_update=per_batch"]))
