@@ -7,10 +7,10 @@ iteration after the first `--warmup` ones, the sampling time (Time/Rollout: envi
 policy inference, normalization) and the update time (Time/Update: advantages, both critics,
 the algorithm's update). It reports medians: sampling env steps/s, update ms per iteration and
 whole-iteration ms, and for Hopper the ratio of the whole iteration to bare mj_step physics for
-the same number of steps (srl_raw_physics). Output: results/perf.json (with the machine) and a
+the same number of steps (srl_raw_physics). Output: results/perf_algorithms.json (with the machine) and a
 markdown table on standard output.
 
-Usage: python3 benchmarks/perf_record.py [--build build] [--iterations 20] [--out results/perf.json]
+Usage: python3 benchmarks/perf_record.py [--build build] [--iterations 20] [--out results/perf_algorithms.json]
 """
 import argparse
 import json
@@ -46,7 +46,7 @@ def main():
     parser.add_argument("--build", default="build")
     parser.add_argument("--iterations", type=int, default=20)
     parser.add_argument("--warmup", type=int, default=2)
-    parser.add_argument("--out", default="results/perf.json")
+    parser.add_argument("--out", default="results/perf_algorithms.json")
     args = parser.parse_args()
     binary, physics = built_tools(args.build)
     record = {"format": "safe-rl-bench perf 1", "machine": machine(), "threads": 1, "rows": []}
