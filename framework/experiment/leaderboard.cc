@@ -10,6 +10,7 @@
 
 #include "framework/core/statistics.h"
 #include "framework/host/error.h"
+#include "framework/host/host_config.h"
 #include "framework/host/machine.h"
 #include "framework/host/run_directory.h"
 #include "framework/host/run_files.h"
@@ -59,10 +60,15 @@ double WindowMean(const std::vector<json>& rows, const char* key, int window) {
 
 // The settings that make a run's group: every recorded setting but the neutral host keys,
 // with the resolved cost limit and discount (a null host setting means the env's default).
+// A host key that a run's config.json predates counts at its default: the host adds keys
+// only with defaults that keep what it did before.
 std::map<std::string, json> GroupSettings(const host::RunConfigFile& config) {
   std::map<std::string, json> settings;
   for (const auto& [k, v] : config.host.items()) {
     if (!kNeutralHostKeys.count(k)) settings["host." + k] = v;
+  }
+  for (const auto& [k, spec] : host::HostSchema().items()) {
+    if (!kNeutralHostKeys.count(k) && !config.host.contains(k)) settings["host." + k] = spec.at("default");
   }
   settings["host.cost_limit"] = config.cost_limit;
   settings["host.cost_gamma"] = config.cost_gamma;

@@ -464,6 +464,28 @@ TEST_F(LeaderboardTest, TwoSeedGroupAndSingleSeedGroups) {
 
 // Runs are grouped by the cost label their environment declared; a run recorded before the
 // label existed is grouped by its environment configuration's "cost" choice.
+// A run from before a host key existed groups with runs that have it at its default, and
+// apart from runs that set it otherwise.
+TEST_F(LeaderboardTest, AHostKeyARunPredatesCountsAtItsDefault) {
+  RunSpec older;
+  older.ret = {1, 2}, older.cost = {0, 0};
+  WriteRun(root_ / "older" / "seed-0", older);
+  RunSpec newer = older;
+  newer.seed = 1;
+  newer.host["normalizer_update"] = "per_step";
+  WriteRun(root_ / "newer" / "seed-1", newer);
+  RunSpec other = newer;
+  other.host["normalizer_update"] = "per_batch";
+  WriteRun(root_ / "other" / "seed-0", other);
+  const json board = BuildLeaderboard(FindRunDirectories({root_}), WindowTwo());
+  ASSERT_EQ(board["groups"].size(), 2u) << board.dump(2);
+  std::map<std::string, size_t> seeds;
+  for (const json& g : board["groups"]) seeds[g["setting"].get<std::string>()] = g["runs"].size();
+  EXPECT_EQ(seeds, (std::map<std::string, size_t>{{"host.normalizer_update=\"per_batch\"", 1},
+                                                  {"host.normalizer_update=\"per_step\"", 2}}))
+      << board.dump(2);
+}
+
 TEST_F(LeaderboardTest, GroupsByTheEnvironmentsCostLabel) {
   RunSpec labelled;
   labelled.cost_label = "band";
