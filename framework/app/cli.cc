@@ -8,6 +8,7 @@
 #include <csignal>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -234,10 +235,16 @@ void PrintSchema(const json& schema) {
   }
 }
 
-// An environment's spec under its default settings, in one line.
+// An environment's spec under its default settings, in one line; or why there is none (an
+// environment may need settings to be created at all).
 std::string SpecLine(const host::ComponentRef& ref, const json& schema) {
-  const host::EnvInstance env(ref, host::ResolveConfig(schema, json::object(), ref.component->name));
-  const srl_env_spec& s = env.spec();
+  std::unique_ptr<host::EnvInstance> env;
+  try {
+    env = std::make_unique<host::EnvInstance>(ref, host::ResolveConfig(schema, json::object(), ref.component->name));
+  } catch (const host::Error& e) {
+    return std::string("spec with the defaults: none (") + e.what() + ")";
+  }
+  const srl_env_spec& s = env->spec();
   const std::string obs = host::OneHotObservations(s) ? "one-hot over " + std::to_string(s.obs_dim) + " states"
                                                       : std::to_string(s.obs_dim) + " values";
   const std::string actions = s.action_kind == SRL_SPACE_BOX ? "box of " + std::to_string(s.action_dim)
