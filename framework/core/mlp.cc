@@ -47,10 +47,11 @@ void Mlp<T>::FirstLayer(const Eigen::Map<const Matrix>& w, const Eigen::Ref<cons
   a.resize(w.rows(), x.cols());
   for (Eigen::Index j = 0; j < x.cols(); ++j) {
     const T index = x(0, j);
-    const auto k = static_cast<Eigen::Index>(index);
-    if (!(index >= T(0) && index < static_cast<T>(w.cols())) || static_cast<T>(k) != index) {
+    // in range before the conversion, which is undefined for a value out of range or NaN
+    if (!(index >= T(0) && index < static_cast<T>(w.cols())) || std::floor(index) != index) {
       throw std::invalid_argument("Mlp one-hot input has a state index outside [0, " + std::to_string(w.cols()) + ")");
     }
+    const auto k = static_cast<Eigen::Index>(index);
     ws.hot[static_cast<size_t>(j)] = k;
     a.col(j) = w.col(k);
   }

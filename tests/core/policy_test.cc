@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <ostream>
 #include <span>
@@ -557,7 +558,7 @@ TEST(PolicyOneHotTest, EmbeddingLookupMatchesTheDenseProduct) {
   for (size_t i = 0; i < v.size(); ++i) EXPECT_TRUE(Close(dense_fvp[i], lookup_fvp[i], 1e-4, 1e-6)) << i;
   // an index outside the states, or between two, is refused, and so is a one-hot vector
   std::vector<float> logp(kSamples);
-  for (float bad : {-1.0f, 25.0f, 2.5f}) {
+  for (float bad : {-1.0f, 25.0f, 2.5f, 1e30f, std::numeric_limits<float>::quiet_NaN()}) {
     PolicyF::Matrix wrong = index;
     wrong(0, 3) = bad;
     EXPECT_THROW(lookup.Evaluate(wrong, actions, old.outputs, old.log_std, logp.data(), nullptr, nullptr),
