@@ -77,4 +77,9 @@ void ProgressLog::Append(const nlohmann::ordered_json& row) {
   Write(csv_, line + values + "\n", state_.csv_size, state_.csv_hash, csv_path_);
 }
 
+void ProgressLog::Sync() const {
+  SyncFile(jsonl_path_);
+  SyncFile(csv_path_);
+}
+
 }  // namespace srl::host

@@ -1,6 +1,7 @@
 // progress.jsonl and progress.csv: one row per iteration, appended and flushed, with the
 // CSV columns fixed by the first row. Sizes and hashes are reported so a resume can cut both
-// files back to the last checkpoint and check that nothing before it changed.
+// files back to the last checkpoint and check that nothing before it changed; Sync makes the
+// rows durable before a checkpoint records them.
 #ifndef SRL_HOST_PROGRESS_LOG_H_
 #define SRL_HOST_PROGRESS_LOG_H_
 
@@ -32,6 +33,10 @@ class ProgressLog {
 
   // Appends one row to both files and flushes them.
   void Append(const nlohmann::ordered_json& row);
+
+  // fdatasyncs both files, so that after a power loss they are at least as long as a
+  // checkpoint written afterwards records; throws Error naming the file.
+  void Sync() const;
 
   const ProgressState& state() const { return state_; }
 

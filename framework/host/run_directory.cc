@@ -70,6 +70,16 @@ void RemoveAbandonedStagings(const std::filesystem::path& parent, const std::str
   }
 }
 
+// Opens `path` read-only with `flags` and syncs it with `sync`; `what` names it in errors.
+void OpenAndSync(const std::filesystem::path& path, int flags, int (*sync)(int), const std::string& what) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | flags);
+  if (fd < 0) throw Error("cannot open " + what + " '" + path.string() + "' to sync it: " + std::strerror(errno));
+  const int rc = sync(fd);
+  const int e = errno;
+  ::close(fd);
+  if (rc != 0) throw Error("cannot sync " + what + " '" + path.string() + "': " + std::strerror(e));
+}
+
 }  // namespace
 
 void CreateFolder(const std::filesystem::path& dir, const std::string& what) {
@@ -121,14 +131,9 @@ void StagedRunDirectory::Publish() {
   SyncDirectory(std::filesystem::absolute(final_.root, ec).parent_path());
 }
 
-void SyncDirectory(const std::filesystem::path& dir) {
-  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd < 0) throw Error("cannot open directory '" + dir.string() + "' to sync it: " + std::strerror(errno));
-  const int rc = ::fsync(fd);
-  const int e = errno;
-  ::close(fd);
-  if (rc != 0) throw Error("cannot sync directory '" + dir.string() + "': " + std::strerror(e));
-}
+void SyncDirectory(const std::filesystem::path& dir) { OpenAndSync(dir, O_DIRECTORY, ::fsync, "directory"); }
+
+void SyncFile(const std::filesystem::path& file) { OpenAndSync(file, 0, ::fdatasync, "file"); }
 
 RunLock::RunLock(const RunPaths& paths) {
   const std::filesystem::path file = paths.root / ".lock";

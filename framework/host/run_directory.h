@@ -65,6 +65,9 @@ class StagedRunDirectory {
 // fsyncs a directory, so that renames and creations inside it are durable; throws Error.
 void SyncDirectory(const std::filesystem::path& dir);
 
+// fdatasyncs a file, so that what was written to it is durable; throws Error.
+void SyncFile(const std::filesystem::path& file);
+
 // Fails unless `root` holds a config and a checkpoint to resume from.
 void CheckResumable(const RunPaths& paths);
 

@@ -215,10 +215,15 @@ void Trainer::CheckpointIfDue() {
   const auto& kept = config_.keep_checkpoints;
   const bool keep = std::find(kept.begin(), kept.end(), counters_.iteration) != kept.end();
   if (counters_.iteration % config_.checkpoint_every == 0 || counters_.iteration == config_.iterations || keep) {
-    const std::string sealed = SealCheckpoint(SaveCheckpoint());
-    WriteFileAtomically(paths_.checkpoint(), sealed);
-    if (keep) WriteFileAtomically(paths_.kept_checkpoint(counters_.iteration), sealed);
+    WriteCheckpoint(keep);
   }
+}
+
+void Trainer::WriteCheckpoint(bool keep) {
+  log_->Sync();
+  const std::string sealed = SealCheckpoint(SaveCheckpoint());
+  WriteFileAtomically(paths_.checkpoint(), sealed);
+  if (keep) WriteFileAtomically(paths_.kept_checkpoint(counters_.iteration), sealed);
 }
 
 void Trainer::Iterate() {
@@ -277,9 +282,7 @@ Trainer::Outcome Trainer::Run(int64_t stop_after, const std::function<void(const
   while (counters_.iteration < config_.iterations) {
     if ((stop_after >= 0 && done >= stop_after) || (interrupt && interrupt->load())) {
       // keep every finished iteration, whatever checkpoint_every says
-      if (counters_.iteration % config_.checkpoint_every != 0) {
-        WriteFileAtomically(paths_.checkpoint(), SealCheckpoint(SaveCheckpoint()));
-      }
+      if (counters_.iteration % config_.checkpoint_every != 0) WriteCheckpoint(false);
       return Outcome::kStopped;
     }
     // one iteration, then the console's report with the time left

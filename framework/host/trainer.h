@@ -105,6 +105,9 @@ class Trainer {
   // Writes the checkpoint every checkpoint_every iterations, after the last, and at every
   // iteration of keep_checkpoints (kept under its own name too).
   void CheckpointIfDue();
+  // Syncs the progress rows, then writes the checkpoint that records them (and, with
+  // `keep`, its copy for this iteration).
+  void WriteCheckpoint(bool keep);
 
   std::string SaveCheckpoint();
   // Reads a checkpoint's payload into the run's state; `file` names it in errors. Returns

@@ -3,8 +3,8 @@
 // start, at every checkpoint step, at its end and during a resume, and checks that
 // whatever was left can always be continued, by starting the run again where no run
 // directory was left or resuming it where one was, and that the finished run is
-// bit-identical to an uninterrupted one. Also an I/O error from fsync. Skipped when strace
-// is not installed.
+// bit-identical to an uninterrupted one. Also an I/O error from fsync, and the order of the
+// syncs a power loss depends on. Skipped when strace is not installed.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -127,6 +128,48 @@ TEST(Crash, AnFsyncErrorFailsTheRunResumably) {
   ASSERT_EQ(resumed.code, 0) << resumed.err;
   EXPECT_EQ(ProgressWithoutTime(run), ProgressWithoutTime(whole));
   EXPECT_EQ(SummaryWithoutTime(run), SummaryWithoutTime(whole));
+}
+
+// A power loss may drop every write that was not synced. A checkpoint records the progress
+// files' sizes, and a resume refuses files shorter than that, so each row must be synced
+// before the checkpoint that records it is renamed into place. Checked on the order of the
+// run's file calls, with each descriptor's file named (strace -y).
+TEST(Crash, ProgressRowsAreSyncedBeforeTheCheckpointThatRecordsThem) {
+  if (!HaveStrace()) GTEST_SKIP() << "strace is not installed";
+  TempDir dir;
+  const fs::path log = dir / "calls.log";
+  const CliResult traced =
+      RunCli(kRun + "--out '" + (dir / "run") + "'",
+             "strace -y -s 4096 -o '" + log.string() + "' -e trace=write,writev,fsync,fdatasync,rename");
+  ASSERT_EQ(traced.code, 0) << traced.err;
+  std::set<std::string> unsynced;
+  int checkpoints = 0, rows = 0;
+  std::istringstream in(ReadText(log));
+  for (std::string line; std::getline(in, line);) {
+    const size_t paren = line.find('(');
+    if (paren == std::string::npos) continue;
+    const std::string call = line.substr(0, paren);
+    if (call == "rename") {
+      if (line.find("/checkpoint/state.bin\"") == std::string::npos) continue;
+      ++checkpoints;
+      EXPECT_TRUE(unsynced.empty()) << "checkpoint " << checkpoints << " renamed before a sync of "
+                                    << *unsynced.begin();
+      continue;
+    }
+    // the first argument is the descriptor with its file: write(5</run/progress.csv>, ...
+    const size_t open = line.find('<', paren), close = line.find('>', open);
+    if (close == std::string::npos || line.find_first_not_of("0123456789", paren + 1) != open) continue;
+    const std::string file = fs::path(line.substr(open + 1, close - open - 1)).filename().string();
+    if (file != "progress.jsonl" && file != "progress.csv") continue;
+    if (call == "write" || call == "writev") {
+      unsynced.insert(file);
+      ++rows;
+    } else {
+      unsynced.erase(file);
+    }
+  }
+  EXPECT_EQ(checkpoints, 4) << "the start's and one per iteration";
+  EXPECT_GE(rows, 6) << "a row per iteration in each file";
 }
 
 // The same during a resume: a run stopped after one iteration is resumed under a kill at
