@@ -52,7 +52,7 @@ RunSetup ResolveRecordedRunSetup(const PluginRegistry& registry, const RunConfig
     if (component.plugin_version != ref.plugin->info->version) {
       throw Error(std::string(what) + " '" + ref.component->name + "' is version " + ref.plugin->info->version +
                   " but the run was started with " + component.plugin_version +
-                  "; an exact resume needs the same plugin");
+                  "; the run's checkpoint is read only by the plugin version that wrote it");
     }
   };
   check_version(setup.algo, recorded.algo, "algorithm");

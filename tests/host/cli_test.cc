@@ -285,6 +285,19 @@ TEST(Cli, ResumeRefusesACheckpointOfAnotherRunOrChangedFiles) {
   rows[digit] = rows[digit] == '9' ? '8' : static_cast<char>(rows[digit] + 1);  // same size, other value
   std::ofstream(garbled / "progress.jsonl") << rows;
   refused(garbled, {"progress.jsonl' differs from what its checkpoint recorded"});
+
+  // another version of a plugin may read the state differently: resume and eval refuse it
+  const fs::path upgraded = stopped("upgraded", 5);
+  nlohmann::json recorded = nlohmann::json::parse(ReadText(upgraded / "config.json"));
+  const std::string version = recorded["algo"]["plugin_version"];
+  recorded["algo"]["plugin_version"] = "0.9.0";
+  std::ofstream(upgraded / "config.json") << recorded.dump(2) << "\n";
+  const std::vector<std::string> why = {"algorithm 'ppo' is version " + version + " but the run was started with 0.9.0",
+                                        "read only by the plugin version that wrote it"};
+  refused(upgraded, why);
+  const CliResult eval = RunCli("eval '" + upgraded.string() + "' --episodes 1");
+  EXPECT_EQ(eval.code, 1) << eval.err;
+  for (const std::string& part : why) EXPECT_NE(eval.err.find(part), std::string::npos) << eval.err;
 }
 
 TEST(Cli, ResumeTakesNoNewConfiguration) {
