@@ -7,6 +7,7 @@
 #include "framework/host/checkpoint.h"
 #include "framework/host/error.h"
 #include "framework/host/evaluation.h"
+#include "framework/host/plain_name.h"
 #include "framework/host/policy_export.h"
 #include "framework/host/run_directory.h"
 #include "framework/host/trained_run.h"
@@ -54,6 +55,10 @@ void PrintTable(const EvalRequest& r, const host::TrainedRun& run, const std::ve
 int RunEval(const EvalRequest& r, const host::PluginRegistry& registry) {
   if (r.mode != "mean" && r.mode != "sample") throw Error("--mode '" + r.mode + "' is neither mean nor sample");
   if (r.episodes < 1) throw Error("--episodes must be at least 1");
+  // a file of RUN/eval/, never a path that could reach the run's own files
+  if (!r.name.empty() && !host::IsPlainName(r.name)) {
+    throw Error("--name '" + r.name + "' " + host::kPlainNameRule);
+  }
   host::TrainedRun run = host::OpenTrainedRun(registry, r.run, r.checkpoint);
   const host::HostConfig& config = run.setup.config;
   const nlohmann::json env_config = host::EnvConfigWith(run, r.env_overrides);

@@ -120,6 +120,8 @@ TEST(Evaluation, BadRequestsAreRefusedByName) {
   refused("eval " + run + " --set gamma=0.5", "eval --set takes env.KEY settings only ('gamma' is not one)");
   refused("eval " + run + " --set env.bogus=1", "no configuration key 'bogus'");
   refused("eval " + run + " --seed -3", "must not be negative");
+  refused("eval " + run + " --name ../config", "--name '../config' is not a plain name");
+  refused("eval " + run + " --name /tmp/elsewhere", "is not a plain name");
   refused("eval " + dir / "nothing", "is not a run directory (it has no config.json)");
   refused("export " + run + " --out /nonexistent/folder/policy.json", "cannot write '/nonexistent/folder/policy.json'");
   fs::remove(run + "/checkpoint/state.bin");
