@@ -18,6 +18,23 @@ namespace {
 // format 3 binds the checkpoint to its run (configuration, progress hashes)
 constexpr std::string_view kMagic = "SRLCKPT3";
 
+// The file a write to `path` replaces: `path` itself, or the file a symbolic link there
+// points to. Anything else that exists there (a folder, a device, a FIFO, a socket) is
+// refused rather than renamed over.
+std::filesystem::path WriteTarget(const std::filesystem::path& path) {
+  std::error_code ec;
+  std::filesystem::path target = path;
+  if (std::filesystem::is_symlink(std::filesystem::symlink_status(path, ec))) {
+    const std::filesystem::path resolved = std::filesystem::weakly_canonical(path, ec);
+    if (!ec) target = resolved;
+  }
+  const std::filesystem::file_status status = std::filesystem::status(target, ec);
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+    throw Error("cannot write '" + path.string() + "': it exists and is not a regular file");
+  }
+  return target;
+}
+
 }  // namespace
 
 const char* ByteReader::Take(size_t n) {
@@ -59,10 +76,11 @@ std::string UnsealCheckpoint(const std::string& sealed, const std::string& file)
 }
 
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view bytes) {
+  const std::filesystem::path target = WriteTarget(path);
   // a temporary name of this writer's own: two processes writing one file never share it
   static std::atomic<uint64_t> counter{0};
   const std::filesystem::path tmp =
-      path.string() + "." + std::to_string(::getpid()) + "-" + std::to_string(counter++) + ".tmp";
+      target.string() + "." + std::to_string(::getpid()) + "-" + std::to_string(counter++) + ".tmp";
   const auto fail = [&](const char* step, int error) {
     ::unlink(tmp.c_str());
     throw Error("cannot write '" + path.string() + "' (" + step + " of '" + tmp.filename().string() +
@@ -87,9 +105,9 @@ void WriteFileAtomically(const std::filesystem::path& path, std::string_view byt
     fail("fsync", e);
   }
   if (::close(fd) != 0) fail("close", errno);
-  if (::rename(tmp.c_str(), path.c_str()) != 0) fail("rename", errno);
+  if (::rename(tmp.c_str(), target.c_str()) != 0) fail("rename", errno);
   // the rename itself is durable once the folder is synced
-  SyncDirectory(path.has_parent_path() ? path.parent_path() : std::filesystem::path("."));
+  SyncDirectory(target.has_parent_path() ? target.parent_path() : std::filesystem::path("."));
 }
 
 std::string ReadFile(const std::filesystem::path& path) {

@@ -74,8 +74,10 @@ std::string SealCheckpoint(const std::string& payload);
 std::string UnsealCheckpoint(const std::string& sealed, const std::string& file);
 
 // Writes `bytes` to `path` durably: a temporary file of this writer's own beside it, written,
-// fsynced and closed (each result checked), renamed over `path`, then the folder synced.
-// Throws Error naming `path` and the failed step; the temporary file never stays behind.
+// fsynced and closed (each result checked), renamed over `path`, then the folder synced. A
+// symbolic link at `path` is followed (its target is replaced); any other file there that
+// is not a regular one is refused. Throws Error naming `path` and the failed step; the
+// temporary file never stays behind.
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view bytes);
 // Reads a whole file; throws Error naming it.
 std::string ReadFile(const std::filesystem::path& path);

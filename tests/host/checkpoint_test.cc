@@ -1,8 +1,11 @@
 #include "framework/host/checkpoint.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <filesystem>
+#include <iterator>
+#include <string>
 
 #include "framework/host/error.h"
 
@@ -59,6 +62,33 @@ TEST(Checkpoint, AtomicWriteLeavesNoTemporaryFile) {
   EXPECT_EQ(ReadFile(dir / "state.bin"), "second");
   EXPECT_FALSE(std::filesystem::exists(dir / "state.bin.tmp"));
   EXPECT_THROW(WriteFileAtomically(dir / "missing" / "x", "y"), Error);
+  std::filesystem::remove_all(dir);
+}
+
+// A write replaces a regular file only: through a symbolic link it replaces the link's
+// target and keeps the link; a FIFO or a folder at the path is refused and stays.
+TEST(Checkpoint, AtomicWriteRefusesWhatIsNotARegularFile) {
+  const auto dir = std::filesystem::temp_directory_path() / "srl-checkpoint-kinds-test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "folder");
+  WriteFileAtomically(dir / "target.json", "old");
+  std::filesystem::create_symlink("target.json", dir / "link.json");
+  WriteFileAtomically(dir / "link.json", "new");
+  EXPECT_TRUE(std::filesystem::is_symlink(dir / "link.json"));
+  EXPECT_EQ(ReadFile(dir / "target.json"), "new");
+
+  ASSERT_EQ(::mkfifo((dir / "fifo").c_str(), 0644), 0);
+  for (const char* name : {"fifo", "folder"}) {
+    try {
+      WriteFileAtomically(dir / name, "x");
+      ADD_FAILURE() << name << " was written";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("it exists and is not a regular file"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_TRUE(std::filesystem::is_fifo(dir / "fifo"));
+  EXPECT_TRUE(std::filesystem::is_directory(dir / "folder"));
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 4) << "a temporary file stayed";
   std::filesystem::remove_all(dir);
 }
 
