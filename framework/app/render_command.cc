@@ -90,6 +90,9 @@ class IgnoredSigpipe {
   void (*previous_)(int);
 };
 
+// STEM.steps.csv beside the video `out`: the per-step figures.
+fs::path FiguresPath(const fs::path& out) { return out.parent_path() / (out.stem().string() + ".steps.csv"); }
+
 void CheckRequest(const RenderRequest& r) {
   // libx264's yuv420p needs even sides
   if (r.width % 2 != 0 || r.height % 2 != 0) {
@@ -100,6 +103,13 @@ void CheckRequest(const RenderRequest& r) {
   std::error_code ec;
   if (!fs::is_directory(parent, ec) || ::access(parent.c_str(), W_OK) != 0) {
     throw Error("cannot write '" + r.out + "': '" + parent.string() + "' is not a writable folder");
+  }
+  // refused now rather than after the whole video is drawn
+  for (const fs::path& target : {fs::path(r.out), FiguresPath(r.out)}) {
+    const fs::file_status status = fs::status(target, ec);
+    if (fs::exists(status) && !fs::is_regular_file(status)) {
+      throw Error("cannot write '" + target.string() + "': it exists and is not a regular file");
+    }
   }
 }
 
@@ -123,7 +133,7 @@ int RunRender(const RenderRequest& r, const host::PluginRegistry& registry) {
   const std::vector<uint64_t> seeds = host::EpisodeSeeds(config.seed, "evaluation", 0, r.episodes);
   const fs::path video = fs::absolute(r.out);
   const fs::path partial = video.parent_path() / ("." + video.filename().string() + "." + std::to_string(::getpid()));
-  const fs::path figures = video.parent_path() / (video.stem().string() + ".steps.csv");
+  const fs::path figures = FiguresPath(video);
   std::string csv = "episode,step,reward,cost,cost_return,cost_limit";
   for (int i = 0; i < spec.num_metrics; ++i) csv += std::string(",") + spec.metric_names[i];
   csv += "\n";

@@ -275,6 +275,11 @@ TEST(Render, BadRequestsAreRefusedByName) {
   refused("render " + hopper + " --out /nonexistent/v.mp4", "'/nonexistent' is not a writable folder");
   refused("render " + hopper + out, "ffmpeg is not on PATH", "PATH=/nonexistent");
   refused("render " + hopper + out + " --set algo.clip=0.1", "render --set takes env.KEY settings only");
+  fs::create_directory(dir / "folder.mp4");
+  refused("render " + hopper + " --out " + dir / "folder.mp4", "folder.mp4': it exists and is not a regular file",
+          "PATH=/nonexistent");  // refused before ffmpeg is looked for
+  fs::create_directory(dir / "w.steps.csv");
+  refused("render " + hopper + " --out " + dir / "w.mp4", "w.steps.csv': it exists and is not a regular file");
   EXPECT_FALSE(fs::exists(dir / "v.mp4"));
   EXPECT_FALSE(fs::exists(dir / "v.steps.csv"));
 }
