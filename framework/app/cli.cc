@@ -5,8 +5,10 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -566,6 +568,15 @@ int RunCommand(const CLI::App& app, const Arguments& a, const std::string& comma
   return RunTune(a.tune.spec, a.tune.jobs, a.plugin_dirs, registry);
 }
 
+// `code`, unless what the command printed could not be written (a full disk, a closed
+// pipe): then an error and 1, so that a lost table or JSON never exits as a success.
+int CheckedOutput(int code) {
+  std::cout.flush();
+  if (std::fflush(stdout) == 0 && !std::ferror(stdout) && std::cout.good()) return code;
+  std::fprintf(stderr, "error: cannot write the standard output: %s\n", std::strerror(errno));
+  return 1;
+}
+
 }  // namespace
 
 int RunCli(int argc, char** argv) {
@@ -592,10 +603,10 @@ int RunCli(int argc, char** argv) {
   try {
     app.parse(args);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+    return CheckedOutput(app.exit(e) == 0 ? 0 : 2);
   }
   try {
-    return RunCommand(app, a, QuotedCommandLine(argc, argv));
+    return CheckedOutput(RunCommand(app, a, QuotedCommandLine(argc, argv)));
   } catch (const std::exception& e) {  // srl::host::Error and any other
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

@@ -41,6 +41,12 @@ std::filesystem::path DefaultRunDirectory(const std::filesystem::path& base, con
 void CheckCreatable(const std::filesystem::path& root) {
   std::error_code ec;
   if (std::filesystem::exists(root, ec)) {
+    if (!std::filesystem::is_directory(root, ec)) {
+      throw Error("cannot create output directory '" + root.string() + "': a file of that name exists");
+    }
+    if (!std::filesystem::exists(RunPaths{root}.config(), ec)) {
+      throw Error("output directory '" + root.string() + "' already exists and holds no run; choose another --out");
+    }
     throw Error("output directory '" + root.string() + "' already exists; pass --resume " + root.string() +
                 " to continue it, or choose another --out");
   }
@@ -48,7 +54,7 @@ void CheckCreatable(const std::filesystem::path& root) {
   std::filesystem::path ancestor = std::filesystem::absolute(root, ec).parent_path();
   while (!ancestor.empty() && !std::filesystem::exists(ancestor, ec)) ancestor = ancestor.parent_path();
   if (ancestor.empty() || !std::filesystem::is_directory(ancestor, ec)) {
-    throw Error("cannot create output directory '" + root.string() + "': no existing parent directory");
+    throw Error("cannot create output directory '" + root.string() + "': '" + ancestor.string() + "' is not a folder");
   }
   if (::access(ancestor.c_str(), W_OK | X_OK) != 0) {
     throw Error("cannot create output directory '" + root.string() + "': '" + ancestor.string() + "' is not writable");

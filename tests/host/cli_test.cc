@@ -1,11 +1,16 @@
 // The command line's answers to bad input: a message naming the problem, a non-zero exit,
 // and no run directory left behind.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "cli_runner.h"
 #include "srl/abi/srl_plugin.h"
@@ -184,13 +189,27 @@ TEST(Cli, SettingsBeyondTheMemoryBudgetAreRefused) {
   ExpectRefused("--algo ppo --env cartsafe --config /dev/zero", {"--config '/dev/zero' is larger than 16 MiB"});
 }
 
+// An existing --out is refused with what is there: a run (resume it), a folder without one,
+// a file; none of them is changed.
 TEST(Cli, OutputDirectoryThatExistsIsRefused) {
   TempDir dir;
-  fs::create_directories(dir / "run");
-  const CliResult r = RunCli("--algo ppo --env cartsafe --out '" + (dir / "run") + "'");
-  EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.err.find("already exists; pass --resume"), std::string::npos) << r.err;
-  EXPECT_TRUE(fs::is_empty(dir / "run"));
+  const std::string train = "--algo ppo --env cartsafe" + kSmall + "--out '";
+  ASSERT_EQ(RunCli(train + (dir / "run") + "' --stop-after 1").code, 0);
+  const std::string config = ReadText(dir.path() / "run" / "config.json");
+  fs::create_directories(dir / "empty");
+  std::ofstream(dir / "file") << "a file";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"run", "already exists; pass --resume"},
+      {"empty", "already exists and holds no run; choose another --out"},
+      {"file", "'" + (dir / "file") + "': a file of that name exists"}};
+  for (const auto& [name, part] : cases) {
+    const CliResult r = RunCli(train + (dir / name) + "'");
+    EXPECT_EQ(r.code, 1) << name;
+    EXPECT_NE(r.err.find(part), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(ReadText(dir.path() / "run" / "config.json"), config);
+  EXPECT_TRUE(fs::is_empty(dir / "empty"));
+  EXPECT_EQ(ReadText(dir.path() / "file"), "a file");
 }
 
 TEST(Cli, UnwritableOutputDirectoryIsRefused) {
@@ -198,7 +217,10 @@ TEST(Cli, UnwritableOutputDirectoryIsRefused) {
   std::ofstream(dir / "file") << "not a directory";
   const CliResult r = RunCli("--algo ppo --env cartsafe --out '" + (dir / "file") + "/run'");
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.err.find("cannot create output directory '" + (dir / "file") + "/run'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("cannot create output directory '" + (dir / "file") + "/run': '" + (dir / "file") +
+                       "' is not a folder"),
+            std::string::npos)
+      << r.err;
 }
 
 TEST(Cli, NonFiniteObservationStopsTheRun) {
@@ -307,6 +329,23 @@ TEST(Cli, ResumeTakesNoNewConfiguration) {
   const CliResult r = RunCli("train --resume '" + run + "' --set gamma=0.5");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("--resume continues a run exactly"), std::string::npos) << r.err;
+}
+
+// What a command prints that cannot be written (here to /dev/full, as on a full disk) is an
+// error, not a success with the output lost.
+TEST(Cli, AnUnwritableStandardOutputIsAnError) {
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  TempDir dir;
+  for (const std::string args : {"list", "describe host --json", "--help"}) {
+    const std::string command =
+        "'" + std::string(SRL_CLI_PATH) + "' " + args + " </dev/null >/dev/full 2>'" + (dir / "err") + "'";
+    const int status = std::system(command.c_str());
+    ASSERT_TRUE(WIFEXITED(status)) << args;
+    EXPECT_EQ(WEXITSTATUS(status), 1) << args;
+    EXPECT_NE(ReadText(dir.path() / "err").find("error: cannot write the standard output: No space left on device"),
+              std::string::npos)
+        << args << ": " << ReadText(dir.path() / "err");
+  }
 }
 
 TEST(Cli, ListReportsRefusedPlugins) {
