@@ -23,6 +23,10 @@ struct AxisEntry {
   std::vector<uint64_t> seeds;  // empty: the spec's
 };
 
+// What a grid keeps in its output folder beside the environments' folders.
+const std::set<std::string> kGridFiles = {"grid-status.json", "logs", "slurm", ".lock"};
+constexpr const char* kGridFileList = "grid-status.json, logs, slurm, .lock";
+
 bool SafeLabel(const std::string& label) {
   if (label.empty() || label == "." || label == "..") return false;
   for (char c : label) {
@@ -70,6 +74,11 @@ std::vector<AxisEntry> ReadAxis(const nlohmann::json& spec, const char* key, boo
     }
     if (!SafeLabel(e.label))
       throw Error(where + ": label \"" + e.label + "\" must be a non-empty [A-Za-z0-9._=-] name");
+    // an environment's label is a folder beside the grid's own files
+    if (std::string(key) == "envs" && kGridFiles.count(e.label) > 0) {
+      throw Error(where + ": label \"" + e.label + "\" is the name of one of the grid's own files (" + kGridFileList +
+                  ") in its output folder");
+    }
     if (!labels.insert(e.label).second) throw Error(where + ": label \"" + e.label + "\" is used twice");
     entries.push_back(std::move(e));
   }

@@ -216,6 +216,11 @@ TEST(GridSpec, RefusesUnsafeLabels) {
                   {"envs[0]: label \"" + std::string(label) + "\" must be a non-empty [A-Za-z0-9._=-] name"});
   }
   ExpectRefused(Spec({{"algos", {"../ppo"}}}), {"algos[0]: label \"../ppo\""});  // a name used as label
+  // an environment's folder would share the output folder's names with the grid's own files
+  for (const char* label : {"grid-status.json", "logs", "slurm", ".lock"}) {
+    ExpectRefused(Spec({{"envs", {{{"name", "cartsafe"}, {"label", label}}}}}),
+                  {"envs[0]: label \"" + std::string(label) + "\" is the name of one of the grid's own files"});
+  }
 }
 
 TEST(GridSpec, RefusesASettingWithoutLabel) {
