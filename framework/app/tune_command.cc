@@ -182,16 +182,19 @@ double CostConstraint(unsigned, const double* u, double*, void* data) {
   });
 }
 
-// Checks every setting of the search, at the start and at both corners of the box, before
-// any run: unknown names, bad values and changed runs fail here.
+// Checks every setting of the search, at the start, at both corners of the box and at a
+// point inside it whose values have fractions, before any run: unknown names, bad values,
+// keys that take only integers and changed runs fail here.
 void CheckTunePoints(const experiment::TuneSpec& spec, const host::PluginRegistry& registry) {
-  std::vector<double> init, lowest, highest;
+  constexpr double kInside = 0.381966;  // no simple fraction of a span: values that are not integers
+  std::vector<double> init, lowest, highest, inside;
   for (const experiment::TuneParameter& p : spec.parameters) {
     init.push_back(p.init);
     lowest.push_back(p.min);
     highest.push_back(p.max);
+    inside.push_back(p.min + kInside * (p.max - p.min));
   }
-  for (const std::vector<double>& point : {init, lowest, highest})
+  for (const std::vector<double>& point : {init, lowest, highest, inside})
     CheckRuns(experiment::TunePointRuns(spec, point), registry);
 }
 

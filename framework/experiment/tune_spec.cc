@@ -49,6 +49,11 @@ std::vector<TuneParameter> ReadParameters(const nlohmann::json& spec, const nloh
   for (const auto& [key, bounds] : spec["parameters"].items()) {
     const std::string where = "tune spec: parameter \"" + key + "\"";
     if (!bounds.is_object()) throw Error(where + " must be an object {\"min\", \"max\", \"init\"}");
+    for (const auto& [field, value] : bounds.items()) {
+      if (field != "min" && field != "max" && field != "init")
+        throw Error(where + " has unknown key \"" + field + "\"");
+    }
+    if (key == "seed") throw Error(where + ": seeds come from \"seeds\", they are not searched");
     if (set.contains(key)) throw Error(where + " is also fixed in \"set\"");
     TuneParameter p{key, Number(bounds, "min", where), Number(bounds, "max", where), Number(bounds, "init", where)};
     if (!(p.min < p.max) || p.init < p.min || p.init > p.max) {
@@ -109,7 +114,11 @@ TuneSpec ParseTuneSpec(const nlohmann::json& spec, const std::filesystem::path& 
     }
     t.max_evaluations = spec["max_evaluations"].get<int>();
   }
-  if (spec.contains("penalty")) t.penalty = Number(spec, "penalty", "tune spec");
+  if (spec.contains("penalty")) {
+    t.penalty = Number(spec, "penalty", "tune spec");
+    if (t.penalty < 0)
+      throw Error("tune spec: \"penalty\" must not be negative (it is subtracted per unit of excess cost)");
+  }
   if (spec.contains("max_seconds")) {
     t.max_seconds = Number(spec, "max_seconds", "tune spec");
     if (!(t.max_seconds > 0)) throw Error("tune spec: \"max_seconds\" must be positive");

@@ -88,6 +88,12 @@ TEST(TuneSpec, RefusesBadSpecsNamingTheProblem) {
                 .find("equal at 6 significant digits"),
             std::string::npos);
   EXPECT_NE(RefusalOf({{"max_seconds", 0}}).find("\"max_seconds\" must be positive"), std::string::npos);
+  EXPECT_NE(RefusalOf({{"parameters", {{"algo.lambda", {{"step", 0.1}}}}}}).find("unknown key \"step\""),
+            std::string::npos);
+  EXPECT_NE(RefusalOf({{"parameters", {{"seed", {{"min", 0}, {"max", 9}, {"init", 1}}}}}}).find("are not searched"),
+            std::string::npos);
+  EXPECT_NE(RefusalOf({{"method", "bobyqa"}, {"penalty", -1}}).find("\"penalty\" must not be negative"),
+            std::string::npos);
 }
 
 TEST(TuneSpec, PointsAreRoundedToSixDigitsAndLaidOutPerSeed) {
@@ -189,16 +195,22 @@ TEST(TuneCli, MaxSecondsEndsTheSearch) {
   EXPECT_LT(seconds, 60.0);
 }
 
-TEST(TuneCli, RefusesAnUnknownAlgorithmBeforeTraining) {
+TEST(TuneCli, RefusesAnUnknownAlgorithmOrAnIntegerKeyBeforeTraining) {
   TempDir dir;
-  json spec = Spec({{"algo", "focopz"}});
-  spec["out"] = dir / "tune";
-  const std::string path = dir / "spec.json";
-  std::ofstream(path) << spec.dump();
-  const CliResult r = RunCli("tune '" + path + "'");
-  EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.err.find("focopz"), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(dir / "tune"));
+  const auto refused = [&](const json& spec_patch, const std::string& part) {
+    json spec = Spec(spec_patch);
+    spec["out"] = dir / "tune";
+    const std::string path = dir / "spec.json";
+    std::ofstream(path) << spec.dump();
+    const CliResult r = RunCli("tune '" + path + "'");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find(part), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "tune")) << "a run was started";
+  };
+  refused({{"algo", "focopz"}}, "focopz");
+  // integers at the start and at both corners, so only a point inside shows it
+  refused({{"parameters", {{"env.time_limit", {{"min", 10}, {"max", 300}, {"init", 100}}}}}},
+          "'time_limit' must be an integer");
 }
 
 }  // namespace
