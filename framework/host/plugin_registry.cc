@@ -113,12 +113,20 @@ void CheckDescriptor(const srl_plugin_info* info, const std::string& file) {
 
 const LoadedPlugin& PluginRegistry::Load(const std::filesystem::path& path) {
   const std::string file = path.string();
+  // the file itself, by an absolute path: a bare name would send the loader searching the
+  // system's library folders
+  std::error_code exists_error;
+  if (!std::filesystem::is_regular_file(path, exists_error)) {
+    throw Error("cannot load plugin '" + file +
+                "': " + (std::filesystem::exists(path, exists_error) ? "it is not a regular file" : "no such file"));
+  }
+  const std::filesystem::path absolute = std::filesystem::absolute(path);
   auto library = std::make_unique<boost::dll::shared_library>();
   boost::dll::fs::error_code ec;
   // every symbol bound now: a plugin with an unresolved one is refused here, with the
   // loader's reason, instead of ending the process at its first call
-  library->load(path, boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local, ec);
-  if (ec) throw Error("cannot load plugin '" + file + "': " + LoaderReason(path, ec.message()));
+  library->load(absolute.string(), boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local, ec);
+  if (ec) throw Error("cannot load plugin '" + file + "': " + LoaderReason(absolute, ec.message()));
   if (!library->has(SRL_ENTRY_SYMBOL)) {
     throw Error("'" + file + "' is not a safe-rl-bench plugin: it exports no " SRL_ENTRY_SYMBOL "()");
   }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -77,6 +78,18 @@ TEST(Check, RefusesAFileThatIsNoPluginAndABadSetting) {
   const CliResult missing = RunCli("check /nonexistent/plugin.so");
   EXPECT_EQ(missing.code, 1);
   EXPECT_NE(missing.out.find("FAIL  descriptor"), std::string::npos) << missing.out;
+  EXPECT_NE(missing.out.find("cannot load plugin '/nonexistent/plugin.so': no such file"), std::string::npos)
+      << missing.out;
+  // a bare file name is the file in the working folder, not a search of the system's libraries
+  TempDir dir;
+  std::ofstream(dir / "fake.so") << "\x7f"
+                                    "ELF";
+  const CliResult fake = RunCli("check fake.so", "cd '" + dir.path().string() + "' &&");
+  EXPECT_EQ(fake.code, 1);
+  EXPECT_NE(fake.out.find("cannot load plugin 'fake.so': "), std::string::npos) << fake.out;
+  EXPECT_EQ(fake.out.find("No such file"), std::string::npos) << fake.out;
+  const CliResult system = RunCli("check libm.so.6", "cd '" + dir.path().string() + "' &&");
+  EXPECT_NE(system.out.find("cannot load plugin 'libm.so.6': no such file"), std::string::npos) << system.out;
   const CliResult bad = RunCli("check '" + std::string(SRL_TEST_PLUGIN_DIR) + "/srl_ppo.so' --set nothing=1");
   EXPECT_EQ(bad.code, 1);
   EXPECT_NE(bad.out.find("FAIL  algorithm 'ppo': its schema parses and its defaults are valid"), std::string::npos)
