@@ -165,7 +165,9 @@ int SubmitGridToSlurm(const std::string& spec_path, const std::vector<GridRun>& 
   std::vector<const GridRun*> tasks;
   std::vector<host::RunStatus> statuses;
   for (size_t i = 0; i < runs.size(); ++i) {
-    host::RunStatus s{runs[i].name, runs[i].dir};
+    host::RunStatus s;
+    s.run = runs[i].name;
+    s.dir = runs[i].dir;
     if (states[i] == GridRunState::kFinished) {
       s.state = host::RunState::kFinished;
     } else if (states[i] == GridRunState::kBlocked) {
