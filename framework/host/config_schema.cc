@@ -48,20 +48,30 @@ nlohmann::json CheckInteger(const nlohmann::json& spec, const nlohmann::json& va
     if (b.is_number_integer()) return b;
     return static_cast<int64_t>(std::floor(b.get<double>()));
   };
+  const nlohmann::json max = bound("max", kImplicitIntegerMax);
+  const nlohmann::json min = bound("min", std::numeric_limits<int64_t>::min());
   nlohmann::json exact;
   if (value.is_number_integer()) {
     exact = value;
   } else if (value.is_number_float() && std::isfinite(value.get<double>()) &&
              value.get<double>() == std::floor(value.get<double>())) {
-    if (std::abs(value.get<double>()) > kExactDoubleInteger) {
+    const double x = value.get<double>();
+    if (std::abs(x) > kExactDoubleInteger) {
+      // out of range when beyond a bound as a double (a double above the rounded bound is
+      // above the bound itself) or beyond every 64-bit integer; else only inexact
+      constexpr double kTwo64 = 18446744073709551616.0, kTwo63 = 9223372036854775808.0;
+      if (x >= kTwo64 || x > max.get<double>()) {
+        throw Error(where + " = " + value.dump() + " is above its maximum " + max.dump());
+      }
+      if (x < -kTwo63 || x < min.get<double>()) {
+        throw Error(where + " = " + value.dump() + " is below its minimum " + min.dump());
+      }
       throw Error(where + " = " + value.dump() + " is not an exact integer (write it without a fraction or exponent)");
     }
-    exact = static_cast<int64_t>(value.get<double>());
+    exact = static_cast<int64_t>(x);
   } else {
     throw wrong();
   }
-  const nlohmann::json max = bound("max", kImplicitIntegerMax);
-  const nlohmann::json min = bound("min", std::numeric_limits<int64_t>::min());
   // compare as unsigned when either side is beyond int64, else as int64
   const auto less = [](const nlohmann::json& a, const nlohmann::json& b) {
     const bool a_neg = !a.is_number_unsigned() && a.get<int64_t>() < 0;

@@ -85,7 +85,7 @@ TEST(Cli, IntegerSettingsAreExactAndBounded) {
   ExpectRefused("--algo ppo --env cartsafe --set critic_minibatch_size=4294967296",
                 {"'critic_minibatch_size' = 4294967296 is above its maximum"});
   ExpectRefused("--algo ppo --env cartsafe --iterations 9223372036854775807", {"'iterations'", "above its maximum"});
-  ExpectRefused("--algo ppo --env cartsafe --set iterations=1e300", {"'iterations' = 1e+300 is not an exact integer"});
+  ExpectRefused("--algo ppo --env cartsafe --set iterations=1e300", {"'iterations' = 1e+300 is above its maximum"});
   ExpectRefused("--algo ppo --env cartsafe --set algo.minibatch_size=99999999999",
                 {"'minibatch_size'", "above its maximum"});
   ExpectRefused("--algo ppo --env cartsafe --set seed=18446744073709551615",

@@ -80,7 +80,10 @@ TEST(ConfigSchema, IntegersAreExactAndFitWhatReadsThem) {
   EXPECT_EQ(error({{"n", 2147483648LL}}), "p: 'n' = 2147483648 is above its maximum 2147483647");
   EXPECT_EQ(error({{"n", 2147483647}}), "");
   EXPECT_EQ(error({{"list", {1, 4294967296LL}}}), "p: 'list'[1] = 4294967296 is above its maximum 2147483647");
-  EXPECT_EQ(error({{"n", 1e300}}), "p: 'n' = 1e+300 is not an exact integer (write it without a fraction or exponent)");
+  // a double integer beyond every 64-bit integer is out of range; within, it must be exact
+  EXPECT_EQ(error({{"n", 1e300}}), "p: 'n' = 1e+300 is above its maximum 2147483647");
+  EXPECT_NE(error({{"big", 18446744073709551616.0}}).find("is above its maximum"), std::string::npos);  // 2^64
+  EXPECT_NE(error({{"n", -1e300}}).find("is below its minimum"), std::string::npos);
   EXPECT_NE(error({{"big", 9007199254740994.0}}).find("is not an exact integer"), std::string::npos);  // 2^53 + 2
   // exact through int64 and uint64, never through a double
   EXPECT_EQ(ResolveConfig(schema, {{"big", 9007199254740993LL}}, "p")["big"].get<uint64_t>(), 9007199254740993ULL);
