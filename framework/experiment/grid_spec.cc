@@ -109,8 +109,9 @@ std::filesystem::path GridOutput(const nlohmann::json& spec, const std::filesyst
   if (!spec.is_object()) throw Error("grid spec must be a JSON object");
   if (!spec.contains("format") || spec["format"] != kFormat)
     throw Error(std::string("grid spec: \"format\" must be \"") + kFormat + "\"");
-  if (!spec.contains("out") || !spec["out"].is_string())
-    throw Error("grid spec: \"out\" (the output folder) is missing");
+  if (!spec.contains("out")) throw Error("grid spec: \"out\" (the output folder) is missing");
+  if (!spec["out"].is_string() || spec["out"].get<std::string>().empty())
+    throw Error("grid spec: \"out\" (the output folder) must be a non-empty string");
   const std::filesystem::path out = spec["out"].get<std::string>();
   return out.is_absolute() ? out : base / out;
 }

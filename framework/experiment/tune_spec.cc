@@ -90,8 +90,8 @@ TuneSpec ParseTuneSpec(const nlohmann::json& spec, const std::filesystem::path& 
   }
   TuneSpec t;
   for (const char* key : {"out", "algo", "env"}) {
-    if (!spec.contains(key) || !spec[key].is_string())
-      throw Error(std::string("tune spec needs a string \"") + key + "\"");
+    if (!spec.contains(key) || !spec[key].is_string() || spec[key].get<std::string>().empty())
+      throw Error(std::string("tune spec needs a non-empty string \"") + key + "\"");
   }
   const std::filesystem::path out = spec["out"].get<std::string>();
   t.out = out.is_absolute() ? out : base / out;

@@ -167,6 +167,8 @@ TEST(GridSpec, RefusesAWrongOrMissingFormat) {
 
 TEST(GridSpec, RefusesAMissingOut) {
   ExpectRefused(Spec({{"out", nullptr}}), {"\"out\" (the output folder) is missing"});
+  ExpectRefused(Spec({{"out", 5}}), {"\"out\" (the output folder) must be a non-empty string"});
+  ExpectRefused(Spec({{"out", ""}}), {"\"out\" (the output folder) must be a non-empty string"});
   ExpectRefused(Spec({{"out", 3}}), {"\"out\""});
   EXPECT_THROW(GridOutput(Spec({{"out", nullptr}}), kBase), Error);
 }

@@ -60,6 +60,7 @@ TEST(TuneSpec, RefusesBadSpecsNamingTheProblem) {
   EXPECT_NE(RefusalOf({{"format", "safe-rl-bench tune 0"}}).find("format"), std::string::npos);
   EXPECT_NE(RefusalOf({{"budget", 3}}).find("unknown key \"budget\""), std::string::npos);
   EXPECT_NE(RefusalOf({{"algo", nullptr}}).find("\"algo\""), std::string::npos);
+  EXPECT_NE(RefusalOf({{"out", ""}}).find("needs a non-empty string \"out\""), std::string::npos);
   EXPECT_NE(RefusalOf({{"seeds", json::array()}}).find("seeds"), std::string::npos);
   EXPECT_NE(RefusalOf({{"seeds", {-1}}}).find("seed -1"), std::string::npos);
   EXPECT_NE(RefusalOf({{"parameters", "algo.lambda"}}).find("parameters"), std::string::npos);
