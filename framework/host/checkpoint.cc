@@ -111,6 +111,9 @@ void WriteFileAtomically(const std::filesystem::path& path, std::string_view byt
 }
 
 std::string ReadFile(const std::filesystem::path& path) {
+  std::error_code ec;
+  // a folder opens as a stream that reads nothing, which would pass for an empty file
+  if (std::filesystem::is_directory(path, ec)) throw Error("cannot read '" + path.string() + "': it is a folder");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error("cannot read '" + path.string() + "'");
   std::ostringstream ss;

@@ -13,7 +13,10 @@ void CutTo(const std::filesystem::path& path, uint64_t size, uint64_t hash) {
     if (size == 0) return;
     throw Error("'" + path.string() + "' is missing; the run directory is incomplete");
   }
-  if (std::filesystem::file_size(path) < size) {
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw Error("'" + path.string() + "' is not a regular file; the run directory is damaged");
+  }
+  if (std::filesystem::file_size(path, ec) < size || ec) {
     throw Error("'" + path.string() + "' is shorter than its checkpoint records");
   }
   std::filesystem::resize_file(path, size, ec);

@@ -62,6 +62,13 @@ TEST(Checkpoint, AtomicWriteLeavesNoTemporaryFile) {
   EXPECT_EQ(ReadFile(dir / "state.bin"), "second");
   EXPECT_FALSE(std::filesystem::exists(dir / "state.bin.tmp"));
   EXPECT_THROW(WriteFileAtomically(dir / "missing" / "x", "y"), Error);
+  // a folder reads as nothing through a stream: refused, not taken for an empty file
+  try {
+    ReadFile(dir);
+    ADD_FAILURE() << "a folder was read";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("it is a folder"), std::string::npos) << e.what();
+  }
   std::filesystem::remove_all(dir);
 }
 

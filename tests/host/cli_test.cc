@@ -308,6 +308,11 @@ TEST(Cli, ResumeRefusesACheckpointOfAnotherRunOrChangedFiles) {
   std::ofstream(garbled / "progress.jsonl") << rows;
   refused(garbled, {"progress.jsonl' differs from what its checkpoint recorded"});
 
+  const fs::path hollow = stopped("hollow", 6);
+  fs::remove(hollow / "progress.jsonl");
+  fs::create_directory(hollow / "progress.jsonl");
+  refused(hollow, {"progress.jsonl' is not a regular file"});
+
   // another version of a plugin may read the state differently: resume and eval refuse it
   const fs::path upgraded = stopped("upgraded", 5);
   nlohmann::json recorded = nlohmann::json::parse(ReadText(upgraded / "config.json"));
