@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <limits>
 
 #include "checkpoint.h"
 #include "json_file.h"
@@ -54,9 +55,12 @@ class FieldReader {
   double OptionalNumber(const json& parent, const char* key) const {
     return parent.contains(key) ? Number(parent, key) : 0.0;
   }
+  // A seed: the range of the host's seed key, so that a run file holds only seeds a run can have.
   uint64_t Seed(const json& parent, const char* key, const std::string& where = "") const {
     const json& v = Field(parent, key, where);
-    if (!v.is_number_unsigned()) Fail(where + key + " is not a seed (an integer from 0 to 2^64 - 1)");
+    if (!v.is_number_unsigned() || v.get<uint64_t>() > uint64_t{std::numeric_limits<int64_t>::max()}) {
+      Fail(where + key + " is not a seed (an integer from 0 to 2^63 - 1)");
+    }
     return v.get<uint64_t>();
   }
   void Format(const json& doc, const char* expected) const {

@@ -25,7 +25,7 @@ RunConfigFile SampleConfig() {
   c.abi = "1.2";
   c.algo = {"focops", "focops", "1.0.0", "srl_focops.so", {{"lam", 1.5}}};
   c.env = {"hopper_speed", "mujoco", "1.2.0", "srl_mujoco.so", {{"cost", "focops"}}};
-  c.host = {{"seed", 18446744073709551615ull}, {"gamma", 0.99}};
+  c.host = {{"seed", 9223372036854775807ull}, {"gamma", 0.99}};
   c.cost_limit = 82.748;
   c.cost_gamma = 0.99;
   c.cost_label = "focops";
@@ -122,7 +122,10 @@ TEST(RunFiles, ConfigWithAMissingOrMistypedFieldIsRefusedNamingIt) {
   EXPECT_EQ(refusal([](json& d) { d["algo"]["config"] = json::array(); }),
             "corrupt config.json: algo.config is not an object");
   EXPECT_EQ(refusal([](json& d) { d["host"]["seed"] = -1; }),
-            "corrupt config.json: host.seed is not a seed (an integer from 0 to 2^64 - 1)");
+            "corrupt config.json: host.seed is not a seed (an integer from 0 to 2^63 - 1)");
+  EXPECT_EQ(refusal([](json& d) { d["host"]["seed"] = uint64_t{1} << 63; }),  // above the host key's maximum
+            "corrupt config.json: host.seed is not a seed (an integer from 0 to 2^63 - 1)");
+  EXPECT_EQ(refusal([](json& d) { d["host"]["seed"] = (uint64_t{1} << 63) - 1; }), "");
   EXPECT_EQ(refusal([](json& d) { d["resolved"]["cost_limit"] = "25"; }),
             "corrupt config.json: resolved.cost_limit is not a number");
   EXPECT_EQ(refusal([](json& d) { d["resolved"]["obs_dim"] = 1.5; }),
