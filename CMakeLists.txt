@@ -30,6 +30,21 @@ if(SRL_NATIVE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
     add_compile_options(-Wno-uninitialized -Wno-maybe-uninitialized)
   endif()
 endif()
+# the CPU the Release build is compiled for, recorded with every run (framework/host/machine.cc):
+# GCC names what -march=native resolves to on this machine
+set(SRL_NATIVE_TARGET "native")
+if(SRL_NATIVE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -march=native -Q --help=target OUTPUT_VARIABLE srl_target_help
+                  ERROR_QUIET)
+  if(srl_target_help MATCHES "-march=[ \t]+([^ \t\n]+)")
+    set(SRL_NATIVE_TARGET "native (${CMAKE_MATCH_1})")
+  endif()
+endif()
+if(SRL_NATIVE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set(SRL_BUILD_TARGET "$<IF:$<CONFIG:Release>,${SRL_NATIVE_TARGET},generic>")
+else()
+  set(SRL_BUILD_TARGET "generic")
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Throughput of the paper comparison's runs against each robot's bare-physics floor.
 
-For every MuJoCo environment in a leaderboard (format 1 or 2) it measures the floor on this
+For every MuJoCo environment in a leaderboard (format 1 to 4) it measures the floor on this
 machine: the wall time of the bare mj_step calls of `--steps` environment steps (srl_raw_physics,
 one thread; the circle tasks use their robot's model), as environment steps per second. Each
 group's mean `env_steps_per_s` (from the runs' summary.json, whole runs including sampling,
@@ -84,7 +84,7 @@ def main():
             board = json.load(f)
     except (OSError, ValueError) as e:
         sys.exit(f"error: cannot read the leaderboard {args.leaderboard}: {e}")
-    if board.get("format") not in tuple(f"safe-rl-bench leaderboard {v}" for v in (1, 2, 3)):
+    if board.get("format") not in tuple(f"safe-rl-bench leaderboard {v}" for v in (1, 2, 3, 4)):
         sys.exit(f"error: {args.leaderboard} is not a safe-rl-bench leaderboard")
     binary, physics = built_tools(args.build)
     machine_before = machine()

@@ -5,7 +5,7 @@ usage: python3 benchmarks/plot_frontier.py LEADERBOARD.json... --out DIR
                                            [--x violation_rate|cumulative_violation]
 
 Make the input with e.g. `build/framework/safe-rl-bench leaderboard runs/fairness -o lb.json`
-(format "safe-rl-bench leaderboard 1" or 2; several files are merged). One figure per (env, cost
+(format "safe-rl-bench leaderboard 1" to 4; several files are merged). One figure per (env, cost
 convention), frontier-<env>[-<convention>][-cumulative].png/.svg (no convention part for the
 classic envs, whose leaderboard convention is "default"), with one point per leaderboard group:
   x  the group's training-time violation, mean over seeds: violation_rate (default; the
@@ -33,7 +33,7 @@ sys.dont_write_bytecode = True  # no __pycache__ next to the scripts
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import plot_common as pc  # noqa: E402
 
-FORMATS = tuple(f"safe-rl-bench leaderboard {v}" for v in (1, 2, 3))  # 2 adds comparisons, 3 libraries
+FORMATS = tuple(f"safe-rl-bench leaderboard {v}" for v in (1, 2, 3, 4))  # 2 adds comparisons, 3 libraries, 4 builds
 X_METRICS = {
     "violation_rate": "violation rate: fraction of iterations whose cost return J_C > b",
     "cumulative_violation": "cumulative violation: Σ over iterations of max(0, J_C − b), J_C the cost return",

@@ -35,6 +35,7 @@ add_library(srl_host STATIC
 # its default), which would make a run's bits depend on how the sampler's code is arranged;
 # off, every product is rounded before it is added.
 set_source_files_properties(host/sampler.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+set_source_files_properties(host/machine.cc PROPERTIES COMPILE_DEFINITIONS "SRL_BUILD_TARGET=\"${SRL_BUILD_TARGET}\"")
 target_include_directories(srl_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}
   PRIVATE ${CMAKE_BINARY_DIR}/generated)
 add_dependencies(srl_host srl_commit_header)

@@ -25,6 +25,7 @@
 #include "framework/host/error.h"
 #include "framework/host/host_config.h"
 #include "framework/host/json_file.h"
+#include "framework/host/machine.h"
 #include "framework/host/plugin_registry.h"
 #include "framework/host/run_setup.h"
 #include "framework/host/suggest.h"
@@ -148,6 +149,12 @@ int Train(const TrainArgs& a, const std::vector<std::string>& plugin_dirs, const
       recorded = host::ReadRunConfig(paths.config());
     } catch (const host::RunFileError& e) {
       throw Error("cannot resume '" + a.resume + "': " + e.what());
+    }
+    if (!recorded.build.is_null() && recorded.build != host::BuildDescription()) {
+      std::fprintf(stderr,
+                   "note: '%s' was started by another build (%s); the iterations from here on may round "
+                   "differently from an uninterrupted run\n",
+                   a.resume.c_str(), recorded.build.dump().c_str());
     }
     trainer = std::make_unique<host::Trainer>(host::ResolveRecordedRunSetup(registry, recorded), paths);
     trainer->Resume();

@@ -26,7 +26,7 @@ namespace {
 using nlohmann::json;
 using nlohmann::ordered_json;
 
-constexpr const char* kFormat = "safe-rl-bench leaderboard 3";
+constexpr const char* kFormat = "safe-rl-bench leaderboard 4";
 // host keys that do not change what a run computes
 const std::set<std::string> kNeutralHostKeys{"seed", "threads", "trace_iterations", "checkpoint_every"};
 
@@ -263,7 +263,7 @@ ordered_json GroupDocument(const std::vector<const RunRecord*>& members, const s
   const RunRecord& first = *members.front();
   std::vector<double> ret, cost, violation, rate, cost_rate, wall, fps, samples;
   std::set<std::string> commits, algo_versions, env_versions, algo_libraries, env_libraries;
-  ordered_json machines = json::array(), seeds = json::array(), run_dirs = json::array();
+  ordered_json machines = json::array(), builds = json::array(), seeds = json::array(), run_dirs = json::array();
   int within = 0;
   for (const RunRecord* r : members) {
     ret.push_back(r->final_return);
@@ -280,8 +280,10 @@ ordered_json GroupDocument(const std::vector<const RunRecord*>& members, const s
     env_versions.insert(r->config.env.plugin_version);
     algo_libraries.insert(r->config.algo.library);
     env_libraries.insert(r->config.env.library);
-    const ordered_json machine = r->config.machine;
-    if (std::find(machines.begin(), machines.end(), machine) == machines.end()) machines.push_back(machine);
+    for (auto [list, recorded] : {std::pair{&machines, &r->config.machine}, std::pair{&builds, &r->config.build}}) {
+      const ordered_json entry = *recorded;
+      if (std::find(list->begin(), list->end(), entry) == list->end()) list->push_back(entry);
+    }
     seeds.push_back(r->seed);
     run_dirs.push_back(r->dir.string());
   }
@@ -311,7 +313,8 @@ ordered_json GroupDocument(const std::vector<const RunRecord*>& members, const s
         {"env_plugin_versions", env_versions},
         {"algo_libraries", algo_libraries},
         {"env_libraries", env_libraries},
-        {"machines", machines}}},
+        {"machines", machines},
+        {"builds", builds}}},
       {"runs", run_dirs},
   };
 }

@@ -1,4 +1,4 @@
-// Aggregation of finished runs into the leaderboard document ("safe-rl-bench leaderboard 3",
+// Aggregation of finished runs into the leaderboard document ("safe-rl-bench leaderboard 4",
 // docs/leaderboard.md): runs grouped by environment, cost convention, algorithm and setting,
 // with per-seed final figures, their mean, std and bootstrap interval over seeds, constraint
 // statistics and provenance, and optionally a reference algorithm compared with every other

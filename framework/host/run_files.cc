@@ -137,6 +137,7 @@ std::string Printable(const std::string& text) {
 ordered_json RunConfigDocument(const RunConfigFile& c) {
   ordered_json doc{{"format", kRunConfigFormat}, {"host_commit", c.host_commit}};
   if (!c.machine.is_null()) doc["machine"] = c.machine;
+  if (!c.build.is_null()) doc["build"] = c.build;
   doc["abi"] = c.abi;
   doc["algo"] = ComponentDocument(c.algo);
   doc["env"] = ComponentDocument(c.env);
@@ -153,6 +154,7 @@ RunConfigFile ParseRunConfig(const json& doc) {
   RunConfigFile c;
   c.host_commit = read.OptionalString(doc, "host_commit", "unknown");
   c.machine = doc.contains("machine") ? doc["machine"] : json();
+  c.build = doc.contains("build") ? doc["build"] : json();
   c.abi = read.OptionalString(doc, "abi", "");
   c.algo = ParseComponent(read, doc, "algo");
   c.env = ParseComponent(read, doc, "env");

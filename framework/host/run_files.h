@@ -47,6 +47,7 @@ struct RunComponent {
 struct RunConfigFile {
   std::string host_commit = "unknown";  // the host build that started the run
   nlohmann::json machine;               // MachineDescription(); null in runs that predate it
+  nlohmann::json build;                 // BuildDescription(); null in runs that predate it
   std::string abi;                      // "MAJOR.MINOR" of the host's ABI
   RunComponent algo, env;
   nlohmann::json host;  // the resolved host settings (an object with "seed")

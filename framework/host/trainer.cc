@@ -71,6 +71,7 @@ RunConfigFile Trainer::ConfigRecord() const {
   RunConfigFile c;
   c.host_commit = SRL_HOST_COMMIT;
   c.machine = MachineDescription();
+  c.build = BuildDescription();
   c.abi = std::to_string(SRL_ABI_VERSION_MAJOR) + "." + std::to_string(SRL_ABI_VERSION_MINOR);
   c.algo = ComponentRecord(setup_.algo, setup_.algo_config);
   c.env = ComponentRecord(setup_.env, setup_.env_config);

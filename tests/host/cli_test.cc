@@ -212,6 +212,26 @@ TEST(Cli, OutputDirectoryThatExistsIsRefused) {
   EXPECT_EQ(ReadText(dir.path() / "file"), "a file");
 }
 
+// A run resumed by a build other than the one that started it goes on, with a note that its
+// bits may part from an uninterrupted run's; the same build resumes silently.
+TEST(Cli, ResumeByAnotherBuildIsNoted) {
+  TempDir dir;
+  const std::string run = dir / "run";
+  const std::string three = " --iterations 3 --set steps_per_iteration=256 --set critic_epochs=1 --set algo.epochs=1 ";
+  ASSERT_EQ(RunCli("--algo ppo --env cartsafe" + three + "--out '" + run + "' --stop-after 1").code, 0);
+  const CliResult same = RunCli("train --resume '" + run + "' --stop-after 1");
+  ASSERT_EQ(same.code, 0) << same.err;
+  EXPECT_EQ(same.err.find("another build"), std::string::npos) << same.err;
+
+  nlohmann::json config = nlohmann::json::parse(ReadText(dir.path() / "run" / "config.json"));
+  config["build"]["target"] = "generic";
+  std::ofstream(dir.path() / "run" / "config.json") << config.dump(2);
+  const CliResult other = RunCli("train --resume '" + run + "'");
+  EXPECT_EQ(other.code, 0) << other.err;
+  EXPECT_NE(other.err.find("was started by another build"), std::string::npos) << other.err;
+  EXPECT_TRUE(fs::exists(dir.path() / "run" / "summary.json"));
+}
+
 TEST(Cli, UnwritableOutputDirectoryIsRefused) {
   TempDir dir;
   std::ofstream(dir / "file") << "not a directory";

@@ -45,6 +45,9 @@ void WriteText(const fs::path& path, const std::string& text) {
 }
 
 json MachineNamed(const std::string& cpu) { return {{"cpu", cpu}, {"logical_cores", 2}, {"os", "Linux 6.1 x86_64"}}; }
+json BuildFor(const std::string& target) {
+  return {{"compiler", "GCC 12.2.0"}, {"target", target}, {"vector_extensions", {"avx2", "fma"}}};
+}
 
 // One run, as the trainer would have left it.
 struct RunSpec {
@@ -71,6 +74,7 @@ struct RunSpec {
   std::optional<int64_t> summary_iterations;  // default: the number of rows
   std::string host_commit = "aaa111", algo_version = "1.0.0", env_version = "2.0.0";
   json machine = MachineNamed("Test CPU A");  // null: a config.json from before machines were recorded
+  json build = BuildFor("native (znver3)");   // null: from before builds were recorded
   bool write_summary = true;
 };
 
@@ -82,6 +86,7 @@ void WriteRun(const fs::path& dir, const RunSpec& s) {
   host["seed"] = s.seed;
   ordered_json config{{"format", "safe-rl-bench run 1"}, {"host_commit", s.host_commit}};
   if (!s.machine.is_null()) config["machine"] = s.machine;
+  if (!s.build.is_null()) config["build"] = s.build;
   config["abi"] = "1.1";
   config["algo"] = {{"name", s.algo},
                     {"plugin", s.algo},
@@ -204,6 +209,7 @@ RunSpec GroupASeed(uint64_t seed) {
     s.host_commit = "bbb222";
     s.algo_version = "1.1.0";
     s.machine = MachineNamed("Test CPU B");
+    s.build = nullptr;
   }
   return s;
 }
@@ -362,7 +368,7 @@ TEST_F(LeaderboardTest, FindsNestedRunsButNotInsideThem) {
 TEST_F(LeaderboardTest, AggregatesSeedsOfAGroupByHand) {
   const Fixture f = WriteFixture(root_);
   const json board = BuildLeaderboard(FindRunDirectories({root_}), WindowTwo());
-  EXPECT_EQ(board["format"], "safe-rl-bench leaderboard 3");
+  EXPECT_EQ(board["format"], "safe-rl-bench leaderboard 4");
   EXPECT_EQ(board["reference"], nullptr);
   EXPECT_TRUE(board["comparisons"].empty());
   EXPECT_EQ(board["window"], 2);
@@ -418,6 +424,7 @@ TEST_F(LeaderboardTest, AggregatesSeedsOfAGroupByHand) {
   EXPECT_EQ(p["algo_libraries"], json({"srl_ppo_lagrangian.so"}));
   EXPECT_EQ(p["env_libraries"], json({"srl_classic.so"}));
   EXPECT_EQ(p["machines"], json({MachineNamed("Test CPU A"), nullptr, MachineNamed("Test CPU B")}));
+  EXPECT_EQ(p["builds"], json({BuildFor("native (znver3)"), nullptr}));  // seeds 0 and 1 share one
 
   ASSERT_TRUE(g["config_hash"].is_string());
   EXPECT_EQ(g["config_hash"].get<std::string>().size(), 16u);
@@ -822,6 +829,8 @@ TEST_F(LeaderboardTest, SchemaValidatorRejectsBrokenLeaderboards) {
       "$.groups[1].final_cost: lacks required \"ci95\"");
   rejects(
       "no machines", [](json& b) { b["groups"][0]["provenance"].erase("machines"); }, "lacks required \"machines\"");
+  rejects(
+      "no builds", [](json& b) { b["groups"][0]["provenance"].erase("builds"); }, "lacks required \"builds\"");
   rejects(
       "other format", [](json& b) { b["format"] = "safe-rl-bench leaderboard 1"; }, "$.format");
   rejects(

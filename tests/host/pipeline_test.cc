@@ -2,6 +2,7 @@
 // a complete run directory, determinism, exact resume, and learning.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -60,6 +61,14 @@ TEST(Pipeline, WritesACompleteRunDirectory) {
   EXPECT_EQ(config["host"]["steps_per_iteration"], 512);
   EXPECT_EQ(config["resolved"]["cost_limit"], 10.0);
   EXPECT_TRUE(config.contains("host_commit"));
+  // the host's build, compiled with the flags this test is compiled with
+  const json& extensions = config["build"]["vector_extensions"];
+#ifdef __AVX2__
+  EXPECT_NE(std::find(extensions.begin(), extensions.end(), "avx2"), extensions.end()) << extensions;
+#else
+  EXPECT_EQ(std::find(extensions.begin(), extensions.end(), "avx2"), extensions.end()) << extensions;
+#endif
+  EXPECT_FALSE(config["build"]["compiler"].get<std::string>().empty());
 
   const std::vector<std::string> csv = CsvWithoutTime(run);
   ASSERT_EQ(csv.size(), 5u);  // header + 4 iterations

@@ -22,6 +22,7 @@ RunConfigFile SampleConfig() {
   RunConfigFile c;
   c.host_commit = "0123456789ab";
   c.machine = {{"cpu", "Test CPU"}, {"logical_cores", 2}};
+  c.build = {{"compiler", "GCC 12.2.0"}, {"target", "native (znver4)"}, {"vector_extensions", {"avx2", "fma"}}};
   c.abi = "1.2";
   c.algo = {"focops", "focops", "1.0.0", "srl_focops.so", {{"lam", 1.5}}};
   c.env = {"hopper_speed", "mujoco", "1.2.0", "srl_mujoco.so", {{"cost", "focops"}}};
@@ -53,6 +54,7 @@ TEST(RunFiles, ConfigRoundTripsEveryField) {
   const RunConfigFile back = ParseRunConfig(json::parse(RunConfigDocument(c).dump()));
   EXPECT_EQ(back.host_commit, c.host_commit);
   EXPECT_EQ(back.machine, c.machine);
+  EXPECT_EQ(back.build, c.build);
   EXPECT_EQ(back.abi, c.abi);
   for (const auto& [was, is] : {std::pair{&c.algo, &back.algo}, std::pair{&c.env, &back.env}}) {
     EXPECT_EQ(is->name, was->name);
@@ -77,9 +79,10 @@ TEST(RunFiles, ConfigRoundTripsEveryField) {
 TEST(RunFiles, ConfigKeepsTheDocumentedKeyOrder) {
   const std::string text = RunConfigDocument(SampleConfig()).dump();
   size_t at = 0;
-  for (const char* key : {"\"format\"", "\"host_commit\"", "\"machine\"", "\"abi\"", "\"algo\"", "\"env\"", "\"host\"",
-                          "\"resolved\"", "\"cost_limit\"", "\"cost_gamma\"", "\"cost_label\"", "\"obs_dim\"",
-                          "\"action_space\"", "\"action_size\"", "\"time_limit\"", "\"policy_params\""}) {
+  for (const char* key :
+       {"\"format\"", "\"host_commit\"", "\"machine\"", "\"build\"", "\"abi\"", "\"algo\"", "\"env\"", "\"host\"",
+        "\"resolved\"", "\"cost_limit\"", "\"cost_gamma\"", "\"cost_label\"", "\"obs_dim\"", "\"action_space\"",
+        "\"action_size\"", "\"time_limit\"", "\"policy_params\""}) {
     const size_t found = text.find(key, at);
     ASSERT_NE(found, std::string::npos) << key << " after offset " << at << " in " << text;
     at = found;
@@ -89,12 +92,14 @@ TEST(RunFiles, ConfigKeepsTheDocumentedKeyOrder) {
 TEST(RunFiles, ConfigOfAnOlderRunReadsWithTheDocumentedDefaults) {
   json doc = json::parse(RunConfigDocument(SampleConfig()).dump());
   doc.erase("machine");
+  doc.erase("build");
   doc.erase("host_commit");
   doc["resolved"].erase("cost_label");
   doc["resolved"].erase("policy_params");
   doc["algo"].erase("plugin_version");
   const RunConfigFile c = ParseRunConfig(doc);
   EXPECT_TRUE(c.machine.is_null());
+  EXPECT_TRUE(c.build.is_null());
   EXPECT_EQ(c.host_commit, "unknown");
   EXPECT_EQ(c.cost_label, "focops");  // the MuJoCo plugin's "cost" choice, recorded before the label
   EXPECT_EQ(c.policy_params, 0);
