@@ -224,7 +224,7 @@ TEST(Cli, ResumeByAnotherBuildIsNoted) {
   EXPECT_EQ(same.err.find("another build"), std::string::npos) << same.err;
 
   nlohmann::json config = nlohmann::json::parse(ReadText(dir.path() / "run" / "config.json"));
-  config["build"]["target"] = "generic";
+  config["build"]["target"] = "native (a CPU no build reports)";
   std::ofstream(dir.path() / "run" / "config.json") << config.dump(2);
   const CliResult other = RunCli("train --resume '" + run + "'");
   EXPECT_EQ(other.code, 0) << other.err;
