@@ -11,6 +11,7 @@
 #include <cstring>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -66,8 +67,10 @@ struct TrainArgs {
 
 // One integer option, exactly (its range is checked where it is used).
 json IntegerOption(const std::string& option, const std::string& text) {
-  const json value = json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (!value.is_number_integer()) throw Error(option + " '" + text + "' is not an integer");
+  json value;
+  if (!host::StrictJsonProblem(text, value).empty() || !value.is_number_integer()) {
+    throw Error(option + " '" + host::Abbreviated(text) + "' is not an integer");
+  }
   return value;
 }
 
@@ -78,7 +81,9 @@ json IntegerList(const std::string& option, const std::string& text) {
   while (true) {
     const size_t end = std::min(text.find(',', start), text.size());
     const std::string item = text.substr(start, end - start);
-    if (item.empty()) throw Error(option + " '" + text + "': item " + std::to_string(list.size() + 1) + " is empty");
+    if (item.empty()) {
+      throw Error(option + " '" + host::Abbreviated(text) + "': item " + std::to_string(list.size() + 1) + " is empty");
+    }
     list.push_back(IntegerOption(option, item));
     if (end == text.size()) return list;
     start = end + 1;
@@ -92,7 +97,7 @@ int64_t StopAfter(const std::string& text) {
   const bool positive =
       n.is_number_unsigned() ? n.get<uint64_t>() - 1 < static_cast<uint64_t>(INT64_MAX) : n.get<int64_t>() >= 1;
   if (!positive) {
-    throw Error("--stop-after '" + text + "' must be a positive integer");
+    throw Error("--stop-after '" + host::Abbreviated(text) + "' must be a positive integer");
   }
   return n.get<int64_t>();
 }
@@ -102,11 +107,15 @@ int64_t StopAfter(const std::string& text) {
 void ApplySets(const std::vector<std::string>& sets, json& user) {
   for (const std::string& s : sets) {
     const size_t eq = s.find('=');
-    if (eq == std::string::npos || eq == 0) throw Error("--set '" + s + "' is not key=value");
+    if (eq == std::string::npos || eq == 0) throw Error("--set '" + host::Abbreviated(s) + "' is not key=value");
+    const std::string key = s.substr(0, eq);
     try {
-      host::ApplySetting(user, s.substr(0, eq), host::ParseSetValue(s.substr(eq + 1)));
+      if (const std::optional<size_t> bad = host::InvalidUtf8Offset(key)) {
+        throw Error("the key is not valid UTF-8 (byte " + std::to_string(*bad) + ")");
+      }
+      host::ApplySetting(user, key, host::ParseSetValue(std::string_view(s).substr(eq + 1)));
     } catch (const Error& e) {
-      throw Error("--set '" + s + "': " + e.what());
+      throw Error("--set '" + host::Abbreviated(s) + "': " + e.what());
     }
   }
 }
@@ -154,7 +163,7 @@ int Train(const TrainArgs& a, const std::vector<std::string>& plugin_dirs, const
       std::fprintf(stderr,
                    "note: '%s' was started by another build (%s); the iterations from here on may round "
                    "differently from an uninterrupted run\n",
-                   a.resume.c_str(), recorded.build.dump().c_str());
+                   a.resume.c_str(), host::AbbreviatedJson(recorded.build).c_str());
     }
     trainer = std::make_unique<host::Trainer>(host::ResolveRecordedRunSetup(registry, recorded), paths);
     trainer->Resume();
@@ -465,7 +474,8 @@ json EnvOverrides(const char* command, const std::vector<std::string>& sets) {
   ApplySets(sets, user);
   for (const auto& [key, value] : user.items()) {
     if (key != "env")
-      throw Error(std::string(command) + " --set takes env.KEY settings only ('" + key + "' is not one)");
+      throw Error(std::string(command) + " --set takes env.KEY settings only ('" + host::Abbreviated(key) +
+                  "' is not one)");
   }
   return user.contains("env") ? user["env"] : json::object();
 }
@@ -476,7 +486,7 @@ EvalRequest MakeEvalRequest(const EvalArgs& e, const std::string& command_line) 
   r.command_line = command_line;
   if (!e.seed.empty()) {
     const json seed = IntegerOption("--seed", e.seed);
-    if (!seed.is_number_unsigned()) throw Error("--seed '" + e.seed + "' must not be negative");
+    if (!seed.is_number_unsigned()) throw Error("--seed '" + host::Abbreviated(e.seed) + "' must not be negative");
     r.seed = seed.get<uint64_t>();
   }
   r.env_overrides = EnvOverrides("eval", e.sets);

@@ -17,6 +17,7 @@
 #include "error.h"
 #include "framework/core/adam.h"
 #include "framework/core/normalizer.h"
+#include "json_file.h"
 #include "progress_log.h"
 #include "sampler.h"
 #include "srl/sdk/rng.h"
@@ -94,7 +95,9 @@ class CheckpointLoader {
     episodes.clear();
     for (uint64_t n = reader_.Get<uint64_t>(); n > 0; --n) episodes.push_back(reader_.Get<EpisodeRecord>());
   }
-  void operator()(nlohmann::ordered_json& document) { document = nlohmann::ordered_json::parse(reader_.GetString()); }
+  void operator()(nlohmann::ordered_json& document) {
+    document = ParseJsonStrictly<nlohmann::ordered_json>(reader_.GetString(), "a checkpoint's document");
+  }
   void operator()(std::string& text) { text = reader_.GetString(); }
   void operator()(AlgoInstance& algo) { algo.LoadState(reader_.GetString()); }
   void operator()(ProgressState& progress) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "error.h"
+#include "json_file.h"
 #include "suggest.h"
 
 namespace srl::host {
@@ -28,10 +29,10 @@ void CheckRange(const nlohmann::json& spec, const nlohmann::json& value, const s
   const double x = value.get<double>();
   if (!std::isfinite(x)) throw Error(where + " must be finite");
   if (spec.contains("min") && x < spec["min"].get<double>()) {
-    throw Error(where + " = " + value.dump() + " is below its minimum " + spec["min"].dump());
+    throw Error(where + " = " + AbbreviatedJson(value) + " is below its minimum " + spec["min"].dump());
   }
   if (spec.contains("max") && x > spec["max"].get<double>()) {
-    throw Error(where + " = " + value.dump() + " is above its maximum " + spec["max"].dump());
+    throw Error(where + " = " + AbbreviatedJson(value) + " is above its maximum " + spec["max"].dump());
   }
 }
 
@@ -61,12 +62,13 @@ nlohmann::json CheckInteger(const nlohmann::json& spec, const nlohmann::json& va
       // above the bound itself) or beyond every 64-bit integer; else only inexact
       constexpr double kTwo64 = 18446744073709551616.0, kTwo63 = 9223372036854775808.0;
       if (x >= kTwo64 || x > max.get<double>()) {
-        throw Error(where + " = " + value.dump() + " is above its maximum " + max.dump());
+        throw Error(where + " = " + AbbreviatedJson(value) + " is above its maximum " + max.dump());
       }
       if (x < -kTwo63 || x < min.get<double>()) {
-        throw Error(where + " = " + value.dump() + " is below its minimum " + min.dump());
+        throw Error(where + " = " + AbbreviatedJson(value) + " is below its minimum " + min.dump());
       }
-      throw Error(where + " = " + value.dump() + " is not an exact integer (write it without a fraction or exponent)");
+      throw Error(where + " = " + AbbreviatedJson(value) +
+                  " is not an exact integer (write it without a fraction or exponent)");
     }
     exact = static_cast<int64_t>(x);
   } else {
@@ -94,7 +96,7 @@ nlohmann::json CheckValue(const nlohmann::json& spec, const nlohmann::json& valu
                                  : type == "integer"     ? "an integer"
                                                          : "a " + type;
     return Error(where + " must be " + expected + ", got " +
-                 (value.is_null() ? "null" : TypeName(value) + " " + value.dump()));
+                 (value.is_null() ? "null" : TypeName(value) + " " + AbbreviatedJson(value)));
   };
   nlohmann::json out = value;
   if (type == "number") {
@@ -119,7 +121,7 @@ nlohmann::json CheckValue(const nlohmann::json& spec, const nlohmann::json& valu
   if (spec.contains("choices")) {
     bool found = false;
     for (const auto& c : spec["choices"]) found = found || c == out;
-    if (!found) throw Error(where + " = " + out.dump() + " is not one of " + spec["choices"].dump());
+    if (!found) throw Error(where + " = " + AbbreviatedJson(out) + " is not one of " + spec["choices"].dump());
   }
   return out;
 }
@@ -128,7 +130,9 @@ nlohmann::json CheckValue(const nlohmann::json& spec, const nlohmann::json& valu
 
 nlohmann::json ParseSchema(const char* schema, std::string_view owner) {
   try {
-    nlohmann::json parsed = nlohmann::json::parse(schema ? schema : "{}");
+    nlohmann::json parsed;
+    const std::string problem = StrictJsonProblem(schema ? schema : "{}", parsed);
+    if (!problem.empty()) throw Error(problem);
     if (!parsed.is_object()) throw Error("not an object");
     for (auto& [key, spec] : parsed.items()) {
       if (!spec.is_object() || !spec.contains("type") || !spec.contains("default")) {
@@ -152,7 +156,7 @@ nlohmann::json ParseSchema(const char* schema, std::string_view owner) {
 
 nlohmann::json ResolveConfig(const nlohmann::json& schema, const nlohmann::json& user, std::string_view owner) {
   if (!user.is_null() && !user.is_object()) {
-    throw Error(std::string(owner) + ": configuration must be a JSON object, got " + user.dump());
+    throw Error(std::string(owner) + ": configuration must be a JSON object, got " + AbbreviatedJson(user));
   }
   std::vector<std::string> known;
   for (const auto& [key, spec] : schema.items()) known.push_back(key);
@@ -161,7 +165,8 @@ nlohmann::json ResolveConfig(const nlohmann::json& schema, const nlohmann::json&
   if (user.is_object()) {
     for (const auto& [key, value] : user.items()) {
       if (!schema.contains(key)) {
-        throw Error(std::string(owner) + " has no configuration key '" + key + "'" + SuggestName(key, known));
+        throw Error(std::string(owner) + " has no configuration key '" + Abbreviated(key) + "'" +
+                    SuggestName(key, known));
       }
       resolved[key] = CheckValue(schema[key], value, std::string(owner) + ": '" + key + "'");
     }
@@ -170,15 +175,21 @@ nlohmann::json ResolveConfig(const nlohmann::json& schema, const nlohmann::json&
 }
 
 nlohmann::json ParseSetValue(std::string_view text) {
-  nlohmann::json parsed = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (!parsed.is_discarded()) return parsed;
+  if (const std::optional<size_t> bad = InvalidUtf8Offset(text)) {
+    throw Error("the value is not valid UTF-8 (byte " + std::to_string(*bad) + ")");
+  }
+  nlohmann::json parsed;
+  bool syntax = false;
+  const std::string problem = StrictJsonProblem(text, parsed, &syntax);
+  if (problem.empty()) return parsed;
+  if (!syntax) throw Error("the value is refused as JSON: " + problem);
   // a number JSON refuses only for its size would otherwise pass on as a string
   const std::string copy(text);
   char* end = nullptr;
   errno = 0;
   const double value = std::strtod(copy.c_str(), &end);
   if (!copy.empty() && end == copy.c_str() + copy.size() && errno == ERANGE && std::isinf(value)) {
-    throw Error("'" + copy + "' is beyond the range of a double");
+    throw Error("'" + Abbreviated(copy) + "' is beyond the range of a double");
   }
   return copy;
 }

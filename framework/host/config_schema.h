@@ -17,7 +17,9 @@ nlohmann::json ParseSchema(const char* schema, std::string_view owner);
 // checking every user key. `owner` (e.g. "algorithm 'ppo'") prefixes every error.
 nlohmann::json ResolveConfig(const nlohmann::json& schema, const nlohmann::json& user, std::string_view owner);
 
-// A --set value: JSON if it parses (numbers, true, [1,2]), else the literal string.
+// A --set value: JSON if it parses (numbers, true, [1,2]), else the literal string. Throws
+// Error for a value that is not valid UTF-8 (naming the byte), or that is JSON the strict
+// parse refuses (nested too deep, a key repeated).
 nlohmann::json ParseSetValue(std::string_view text);
 
 }  // namespace srl::host

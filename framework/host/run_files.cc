@@ -1,6 +1,5 @@
 #include "run_files.h"
 
-#include <cstdio>
 #include <fstream>
 #include <limits>
 
@@ -67,7 +66,7 @@ class FieldReader {
     if (!doc.is_object()) Fail("it is not a JSON object");
     const std::string format = String(doc, "format");
     if (format != expected) {
-      throw RunFileError(file_ + " is of format '" + Printable(format) + "'; this build reads '" + expected + "'",
+      throw RunFileError(file_ + " is of format '" + Abbreviated(format) + "'; this build reads '" + expected + "'",
                          /*missing=*/false);
     }
   }
@@ -119,20 +118,6 @@ RunComponent ParseComponent(const FieldReader& read, const json& doc, const char
 }
 
 }  // namespace
-
-std::string Printable(const std::string& text) {
-  std::string out;
-  for (const unsigned char c : text) {
-    if (c >= 0x20 && c < 0x7f) {
-      out += static_cast<char>(c);
-    } else {
-      char hex[5];
-      std::snprintf(hex, sizeof hex, "\\x%02x", c);
-      out += hex;
-    }
-  }
-  return out;
-}
 
 ordered_json RunConfigDocument(const RunConfigFile& c) {
   ordered_json doc{{"format", kRunConfigFormat}, {"host_commit", c.host_commit}};
@@ -316,7 +301,7 @@ std::vector<RunStatus> ReadGridStatus(const std::filesystem::path& path) {
                        RunState::kStopped, RunState::kFailed}) {
       if (state == RunStateName(s)) r.state = s, known = true;
     }
-    if (!known) read.Fail(where + "state '" + state + "' is not a run state");
+    if (!known) read.Fail(where + "state '" + Abbreviated(state) + "' is not a run state");
     if (list[i].contains("pid")) r.pid = read.Integer(list[i], "pid", where);
     r.message = read.OptionalString(list[i], "message", "", where);
     runs.push_back(std::move(r));

@@ -124,10 +124,6 @@ nlohmann::ordered_json GridStatusDocument(const std::string& spec, const std::ve
 // Throws RunFileError naming the first missing or mistyped field.
 std::vector<RunStatus> ReadGridStatus(const std::filesystem::path& path);
 
-// `text` with every byte outside printable ASCII shown as \xNN, so that a message quoting a
-// corrupt file stays valid UTF-8 in a JSON document.
-std::string Printable(const std::string& text);
-
 }  // namespace srl::host
 
 #endif  // SRL_HOST_RUN_FILES_H_

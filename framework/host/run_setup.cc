@@ -3,6 +3,7 @@
 #include "config_schema.h"
 #include "env_instance.h"
 #include "error.h"
+#include "json_file.h"
 #include "memory_estimate.h"
 
 namespace srl::host {
@@ -68,14 +69,15 @@ void ApplySetting(nlohmann::json& user, const std::string& key, const nlohmann::
   }
   const std::string scope = key.substr(0, dot);
   if (scope != "algo" && scope != "env")
-    throw Error("setting '" + key + "': a dotted key must start with 'algo.' or 'env.'");
+    throw Error("setting '" + Abbreviated(key) + "': a dotted key must start with 'algo.' or 'env.'");
   user[scope][key.substr(dot + 1)] = value;
 }
 
 std::string RecordedConfigMismatch(const RunConfigFile& recorded, const RunSetup& setup) {
   std::string differences;
   const auto note = [&](const std::string& key, const nlohmann::json& then, const nlohmann::json& now) {
-    differences += (differences.empty() ? "" : "; ") + key + ": recorded " + then.dump() + ", now " + now.dump();
+    differences += (differences.empty() ? "" : "; ") + key + ": recorded " + AbbreviatedJson(then) + ", now " +
+                   AbbreviatedJson(now);
   };
   const auto compare = [&](const std::string& scope, const nlohmann::json& then, const nlohmann::json& now) {
     for (const auto& [key, value] : now.items()) {

@@ -23,9 +23,14 @@ int EditDistance(std::string_view a, std::string_view b) {
 
 std::string SuggestName(std::string_view name, const std::vector<std::string>& candidates) {
   if (candidates.empty()) return "";
-  int best_distance = INT32_MAX;
-  for (const std::string& c : candidates) best_distance = std::min(best_distance, EditDistance(name, c));
   const int tolerance = std::max<int>(2, static_cast<int>(name.size()) / 3);
+  int best_distance = INT32_MAX;
+  for (const std::string& c : candidates) {
+    // the distance is at least the difference in length: a name of megabytes is compared with none
+    const size_t longer = std::max(name.size(), c.size()), shorter = std::min(name.size(), c.size());
+    if (longer - shorter <= static_cast<size_t>(tolerance))
+      best_distance = std::min(best_distance, EditDistance(name, c));
+  }
   if (best_distance <= tolerance) {
     // every candidate at the closest distance, alphabetically: 'a', 'b' or 'c'
     std::vector<std::string> closest;

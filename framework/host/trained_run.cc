@@ -7,6 +7,7 @@
 
 #include "config_schema.h"
 #include "error.h"
+#include "json_file.h"
 
 namespace srl::host {
 namespace {
@@ -35,15 +36,16 @@ std::pair<std::filesystem::path, std::string> CheckpointFile(const RunPaths& pat
     }
     return {paths.checkpoint(), "latest"};
   }
-  const nlohmann::json k = nlohmann::json::parse(which, nullptr, /*allow_exceptions=*/false);
-  if (!k.is_number_integer() || k.get<int64_t>() < 1) {
-    throw Error("--checkpoint '" + which + "' is neither 'latest' nor a positive iteration");
+  nlohmann::json k;
+  if (!StrictJsonProblem(which, k).empty() || !k.is_number_integer() || k.get<int64_t>() < 1) {
+    throw Error("--checkpoint '" + Abbreviated(which) + "' is neither 'latest' nor a positive iteration");
   }
   const std::filesystem::path file = paths.kept_checkpoint(k.get<int64_t>());
   if (!std::filesystem::is_regular_file(file, ec)) {
     std::string kept;
     for (int64_t i : KeptIterations(paths)) kept += (kept.empty() ? "" : ", ") + std::to_string(i);
-    throw Error("run '" + paths.root.string() + "' kept no checkpoint of iteration " + which +
+    throw Error("run '" + paths.root.string() + "' kept no checkpoint of iteration " +
+                std::to_string(k.get<int64_t>()) +
                 " (kept: " + (kept.empty() ? std::string("none; host key keep_checkpoints chooses them") : kept) + ")");
   }
   return {file, "iteration-" + std::to_string(k.get<int64_t>())};

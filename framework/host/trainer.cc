@@ -10,6 +10,7 @@
 #include "checkpoint_archive.h"
 #include "error.h"
 #include "framework/core/statistics.h"
+#include "json_file.h"
 #include "machine.h"
 #include "policy_export.h"
 #include "run_files.h"
@@ -337,7 +338,8 @@ nlohmann::json Trainer::BindingDocument() const {
 }
 
 void Trainer::CheckBinding(const std::string& recorded_text, const std::filesystem::path& file) const {
-  const nlohmann::json recorded = nlohmann::json::parse(recorded_text, nullptr, /*allow_exceptions=*/false);
+  nlohmann::json recorded;
+  if (!StrictJsonProblem(recorded_text, recorded).empty()) recorded = nullptr;  // unreadable
   const nlohmann::json now = BindingDocument();
   if (recorded == now) return;
   std::string differences;
@@ -350,14 +352,16 @@ void Trainer::CheckBinding(const std::string& recorded_text, const std::filesyst
       if (!recorded.contains(section)) continue;
       if (!values.is_object()) {
         if (recorded[section] != values)
-          differences += " " + section + ": " + recorded[section].dump() + " -> " + values.dump() + ";";
+          differences +=
+              " " + section + ": " + AbbreviatedJson(recorded[section]) + " -> " + AbbreviatedJson(values) + ";";
         continue;
       }
       for (const auto& [key, value] : values.items()) {
         if (predates(section, key, value)) continue;
         if (!recorded[section].contains(key) || recorded[section][key] != value) {
-          differences += " " + section + "." + key + ": " + recorded[section].value(key, nlohmann::json()).dump() +
-                         " -> " + value.dump() + ";";
+          differences += " " + section + "." + key + ": " +
+                         AbbreviatedJson(recorded[section].value(key, nlohmann::json())) + " -> " +
+                         AbbreviatedJson(value) + ";";
         }
       }
     }
