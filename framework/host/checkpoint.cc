@@ -1,12 +1,11 @@
 #include "checkpoint.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <atomic>
 #include <cerrno>
 #include <cstring>
-#include <fstream>
-#include <sstream>
 
 #include "error.h"
 #include "run_directory.h"
@@ -34,6 +33,14 @@ std::filesystem::path WriteTarget(const std::filesystem::path& path) {
   }
   return target;
 }
+
+// Closes the file it holds when it goes.
+struct FileDescriptor {
+  int fd;
+  ~FileDescriptor() {
+    if (fd >= 0) ::close(fd);
+  }
+};
 
 }  // namespace
 
@@ -63,8 +70,8 @@ std::string UnsealCheckpoint(const std::string& sealed, const std::string& file)
   }
   if (sealed.compare(0, kMagic.size(), kMagic) != 0) {
     // format 1 held double-precision networks, format 2 no binding to its run
-    throw Error("checkpoint '" + file + "' has format " + sealed.substr(0, kMagic.size()) + "; this build reads " +
-                std::string(kMagic) + " (resume it with the build that wrote it)");
+    throw Error("checkpoint '" + file + "' has format " + Printable(sealed.substr(0, kMagic.size())) +
+                "; this build reads " + std::string(kMagic) + " (resume it with the build that wrote it)");
   }
   uint64_t size, checksum;
   std::memcpy(&size, sealed.data() + kMagic.size(), sizeof(size));
@@ -110,15 +117,39 @@ void WriteFileAtomically(const std::filesystem::path& path, std::string_view byt
   SyncDirectory(target.has_parent_path() ? target.parent_path() : std::filesystem::path("."));
 }
 
-std::string ReadFile(const std::filesystem::path& path) {
-  std::error_code ec;
-  // a folder opens as a stream that reads nothing, which would pass for an empty file
-  if (std::filesystem::is_directory(path, ec)) throw Error("cannot read '" + path.string() + "': it is a folder");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error("cannot read '" + path.string() + "'");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+std::string ReadFile(const std::filesystem::path& path, size_t max_bytes) {
+  const auto fail = [&](const std::string& why) { return Error("cannot read '" + path.string() + "': " + why); };
+  // without blocking: a FIFO would wait for a writer
+  const FileDescriptor file{::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC)};
+  if (file.fd < 0) throw fail(std::strerror(errno));
+  struct stat st;
+  if (::fstat(file.fd, &st) != 0) throw fail(std::strerror(errno));
+  if (S_ISDIR(st.st_mode)) throw fail("it is a folder");
+  if (!S_ISREG(st.st_mode)) {
+    const char* kind = S_ISFIFO(st.st_mode)   ? "a FIFO"
+                       : S_ISCHR(st.st_mode)  ? "a character device"
+                       : S_ISBLK(st.st_mode)  ? "a block device"
+                       : S_ISSOCK(st.st_mode) ? "a socket"
+                                              : "of an unknown kind";
+    throw fail(std::string("it is ") + kind + ", not a regular file");
+  }
+  const auto too_large = [&] {
+    return Error("'" + path.string() + "' is larger than " + std::to_string(max_bytes >> 20) +
+                 " MiB; it is not a file this program wrote");
+  };
+  if (static_cast<uint64_t>(st.st_size) > max_bytes) throw too_large();
+  std::string bytes;
+  bytes.reserve(static_cast<size_t>(st.st_size));
+  // to the end, which a file growing meanwhile moves: still within the bound
+  char chunk[1 << 16];
+  while (true) {
+    const ssize_t n = ::read(file.fd, chunk, sizeof chunk);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw fail(std::strerror(errno));
+    if (n == 0) return bytes;
+    if (static_cast<size_t>(n) > max_bytes - bytes.size()) throw too_large();
+    bytes.append(chunk, static_cast<size_t>(n));
+  }
 }
 
 }  // namespace srl::host

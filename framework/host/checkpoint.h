@@ -5,6 +5,7 @@
 #ifndef SRL_HOST_CHECKPOINT_H_
 #define SRL_HOST_CHECKPOINT_H_
 
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -79,8 +80,10 @@ std::string UnsealCheckpoint(const std::string& sealed, const std::string& file)
 // is not a regular one is refused. Throws Error naming `path` and the failed step; the
 // temporary file never stays behind.
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view bytes);
-// Reads a whole file; throws Error naming it.
-std::string ReadFile(const std::filesystem::path& path);
+// Reads the regular file at `path` whole, at most `max_bytes` (a multiple of 1 MiB) of it. A
+// run file that is something else (a folder, a FIFO, a device such as /dev/zero, a socket)
+// is refused, without blocking or reading from it. Throws Error naming the file and why.
+std::string ReadFile(const std::filesystem::path& path, size_t max_bytes = SIZE_MAX);
 
 }  // namespace srl::host
 

@@ -1,6 +1,6 @@
 #include "run_files.h"
 
-#include <fstream>
+#include <algorithm>
 #include <limits>
 
 #include "checkpoint.h"
@@ -81,13 +81,16 @@ class FieldReader {
   std::string file_;
 };
 
-// The document at `path`, named `file` ("config.json") in errors.
+// The document at `path`, named `file` ("config.json") in errors: read as a run file (a
+// regular file of at most kMaxJsonFileBytes) and parsed strictly.
 json ReadDocument(const std::filesystem::path& path, const std::string& file) {
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw RunFileError("no " + file, /*missing=*/true);
+  if (std::filesystem::symlink_status(path, ec).type() == std::filesystem::file_type::not_found) {
+    throw RunFileError("no " + file, /*missing=*/true);
+  }
   std::string text;
   try {
-    text = ReadFile(path);
+    text = ReadFile(path, kMaxJsonFileBytes);
   } catch (const Error& e) {
     throw RunFileError("cannot read " + file + ": " + Printable(e.what()), /*missing=*/false);
   }
@@ -226,26 +229,50 @@ void WriteRunError(const std::filesystem::path& path, const std::string& message
 
 std::optional<std::string> ReadRunError(const std::filesystem::path& path) {
   try {
-    const json doc = json::parse(ReadFile(path));
-    if (doc.contains("error") && doc["error"].is_string()) return doc["error"].get<std::string>();
-  } catch (const std::exception&) {
+    json doc;
+    if (StrictJsonProblem(ReadFile(path, kMaxJsonFileBytes), doc).empty() && doc.contains("error") &&
+        doc["error"].is_string()) {
+      return doc["error"].get<std::string>();
+    }
+  } catch (const Error&) {
   }
   return std::nullopt;
 }
 
 std::vector<json> ReadProgressRows(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw RunFileError("no progress.jsonl", /*missing=*/true);
+  std::error_code ec;
+  if (std::filesystem::symlink_status(path, ec).type() == std::filesystem::file_type::not_found) {
+    throw RunFileError("no progress.jsonl", /*missing=*/true);
+  }
+  std::string text;
+  try {
+    text = ReadFile(path);
+  } catch (const Error& e) {
+    throw RunFileError("cannot read progress.jsonl: " + Printable(e.what()), /*missing=*/false);
+  }
   std::vector<json> rows;
-  int line_number = 0;
-  for (std::string line; std::getline(in, line);) {
-    ++line_number;
-    json row = json::parse(line, nullptr, /*allow_exceptions=*/false);
-    if (!row.is_object()) {
-      const char* problem = row.is_discarded() ? " is not JSON)" : " is not a JSON object)";
-      throw RunFileError("corrupt progress.jsonl (line " + std::to_string(line_number) + problem, /*missing=*/false);
+  for (size_t start = 0; start < text.size();) {
+    const size_t end = std::min(text.find('\n', start), text.size());
+    const std::string line_name = "line " + std::to_string(rows.size() + 1);
+    const auto fail = [&](const std::string& problem) {
+      throw RunFileError("corrupt progress.jsonl (" + line_name + problem + ")", /*missing=*/false);
+    };
+    if (end - start > kMaxProgressRowBytes) {
+      fail(" is longer than " + std::to_string(kMaxProgressRowBytes >> 20) + " MiB");
+    }
+    json row;
+    bool syntax = false;
+    const std::string problem = StrictJsonProblem(std::string_view(text).substr(start, end - start), row, &syntax);
+    if (syntax) fail(" is not JSON");
+    if (!problem.empty()) fail(": " + problem);
+    if (!row.is_object()) fail(" is not a JSON object");
+    // the trainer writes iteration N on line N: another order is a spliced or edited file
+    const auto iteration = row.find("Iteration");
+    if (iteration == row.end() || !iteration->is_number_unsigned() || iteration->get<uint64_t>() != rows.size() + 1) {
+      fail(iteration == row.end() ? " has no Iteration" : " is iteration " + Abbreviated(iteration->dump()));
     }
     rows.push_back(std::move(row));
+    start = end + 1;
   }
   return rows;
 }

@@ -96,8 +96,12 @@ void WriteRunError(const std::filesystem::path& path, const std::string& message
 // The message of the error.json at `path`; nullopt when there is none or it is unreadable.
 std::optional<std::string> ReadRunError(const std::filesystem::path& path);
 
-// The rows of progress.jsonl at `path`, one JSON object per iteration. Throws RunFileError
-// ("no progress.jsonl", "corrupt progress.jsonl (line 3 is not JSON)").
+// The longest row of progress.jsonl read (a row is a few KiB).
+inline constexpr size_t kMaxProgressRowBytes = size_t{1} << 20;
+
+// The rows of progress.jsonl at `path`, one JSON object per iteration, line N that of
+// iteration N. Throws RunFileError ("no progress.jsonl", "corrupt progress.jsonl (line 3 is
+// not JSON)", "... (line 3 is iteration 5)").
 std::vector<nlohmann::json> ReadProgressRows(const std::filesystem::path& path);
 
 // What a grid knows of one of its runs.
