@@ -1,9 +1,11 @@
 #include "grid_spec.h"
 
 #include <cctype>
+#include <cstdio>
 #include <set>
 
 #include "framework/host/error.h"
+#include "framework/host/json_file.h"
 #include "framework/host/run_directory.h"
 #include "framework/host/run_setup.h"
 
@@ -54,7 +56,7 @@ std::vector<AxisEntry> ReadAxis(const nlohmann::json& spec, const char* key, boo
     } else if (item.is_object()) {
       for (const auto& [k, v] : item.items()) {
         if (k != "name" && k != "label" && k != "set" && k != "seeds") {
-          throw Error(where + " has unknown key \"" + k + "\"");
+          throw Error(where + " has unknown key \"" + host::Abbreviated(k) + "\"");
         }
       }
       if (named) {
@@ -73,7 +75,7 @@ std::vector<AxisEntry> ReadAxis(const nlohmann::json& spec, const char* key, boo
       throw Error(where + (named ? " must be a name or an object" : " must be an object with a label"));
     }
     if (!SafeLabel(e.label))
-      throw Error(where + ": label \"" + e.label + "\" must be a non-empty [A-Za-z0-9._=-] name");
+      throw Error(where + ": label \"" + host::Abbreviated(e.label) + "\" must be a non-empty [A-Za-z0-9._=-] name");
     // an environment's label is a folder beside the grid's own files
     if (std::string(key) == "envs" && kGridFiles.count(e.label) > 0) {
       throw Error(where + ": label \"" + e.label + "\" is the name of one of the grid's own files (" + kGridFileList +
@@ -83,6 +85,26 @@ std::vector<AxisEntry> ReadAxis(const nlohmann::json& spec, const char* key, boo
     entries.push_back(std::move(e));
   }
   return entries;
+}
+
+// The runs of a grid with these axes and spec seeds, counted without expanding it. Over the
+// combinations of the axes taken so far, `combinations` counts them and `seeds` the seeds
+// they pass on (an entry's own seeds replace those of the entries around it).
+double CountRuns(const std::vector<const std::vector<AxisEntry>*>& axes, size_t spec_seeds) {
+  double combinations = 1, seeds = static_cast<double>(spec_seeds);
+  for (const std::vector<AxisEntry>* axis : axes) {
+    double own = 0, inheriting = 0;
+    for (const AxisEntry& e : *axis) {
+      if (e.seeds.empty()) {
+        ++inheriting;
+      } else {
+        own += static_cast<double>(e.seeds.size());
+      }
+    }
+    seeds = own * combinations + inheriting * seeds;
+    combinations *= static_cast<double>(axis->size());
+  }
+  return seeds;
 }
 
 void Append(std::vector<std::pair<std::string, nlohmann::json>>& sets, const nlohmann::json& set) {
@@ -97,7 +119,7 @@ std::vector<uint64_t> ReadSeeds(const nlohmann::json& list, const std::string& s
   std::set<uint64_t> seen;
   for (const nlohmann::json& s : list) {
     if (!s.is_number_integer() || (!s.is_number_unsigned() && s.get<int64_t>() < 0)) {
-      throw Error(spec_name + ": seed " + s.dump() + " is not a non-negative integer");
+      throw Error(spec_name + ": seed " + host::AbbreviatedJson(s) + " is not a non-negative integer");
     }
     if (!seen.insert(s.get<uint64_t>()).second) throw Error(spec_name + ": seed " + s.dump() + " is listed twice");
     seeds.push_back(s.get<uint64_t>());
@@ -121,7 +143,7 @@ std::vector<GridRun> ExpandGrid(const nlohmann::json& spec, const std::filesyste
   for (const auto& [k, v] : spec.items()) {
     static const std::set<std::string> known{"format", "out",  "description", "seeds",
                                              "set",    "envs", "algos",       "settings"};
-    if (!known.count(k)) throw Error("grid spec has unknown key \"" + k + "\"");
+    if (!known.count(k)) throw Error("grid spec has unknown key \"" + host::Abbreviated(k) + "\"");
   }
   if (!spec.contains("seeds")) throw Error("grid spec: \"seeds\" must be a non-empty array of non-negative integers");
   const std::vector<uint64_t> seeds = ReadSeeds(spec["seeds"], "grid spec", "grid spec: \"seeds\"");
@@ -132,10 +154,22 @@ std::vector<GridRun> ExpandGrid(const nlohmann::json& spec, const std::filesyste
       throw Error(std::string("grid spec: \"") + reserved + "\" comes from \"seeds\", not \"set\"");
   }
   const bool has_settings = spec.contains("settings");
+  const std::vector<AxisEntry> envs = ReadAxis(spec, "envs", true, true),
+                               settings = ReadAxis(spec, "settings", false, false),
+                               algos = ReadAxis(spec, "algos", true, true);
+  // refused before a run is made: a million seeds would take gigabytes to list
+  const double count = CountRuns({&envs, &settings, &algos}, seeds.size());
+  if (count > kMaxGridRuns) {
+    char text[64];
+    std::snprintf(text, sizeof text, "%.0f", count);
+    throw Error(std::string("grid spec: it makes ") + text + " runs; a grid has at most " +
+                std::to_string(kMaxGridRuns) + " (split it into several specs)");
+  }
   std::vector<GridRun> runs;
-  for (const AxisEntry& env : ReadAxis(spec, "envs", true, true)) {
-    for (const AxisEntry& setting : ReadAxis(spec, "settings", false, false)) {
-      for (const AxisEntry& algo : ReadAxis(spec, "algos", true, true)) {
+  runs.reserve(static_cast<size_t>(count));
+  for (const AxisEntry& env : envs) {
+    for (const AxisEntry& setting : settings) {
+      for (const AxisEntry& algo : algos) {
         // the innermost axis entry with seeds of its own decides
         const std::vector<uint64_t>& run_seeds = !algo.seeds.empty()      ? algo.seeds
                                                  : !setting.seeds.empty() ? setting.seeds

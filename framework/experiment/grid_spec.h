@@ -5,6 +5,7 @@
 #ifndef SRL_EXPERIMENT_GRID_SPEC_H_
 #define SRL_EXPERIMENT_GRID_SPEC_H_
 
+#include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -34,7 +35,12 @@ enum class GridRunState {
 // with `spec_name` (e.g. "tune spec") or `what` (the list, e.g. "grid spec: \"seeds\"").
 std::vector<uint64_t> ReadSeeds(const nlohmann::json& list, const std::string& spec_name, const std::string& what);
 
-// Parses and expands a spec (format "safe-rl-bench grid 1"); throws Error naming the problem.
+// The most runs a grid spec may make (docs/experiments.md): a larger spec is refused before
+// any run is listed.
+inline constexpr int64_t kMaxGridRuns = 100000;
+
+// Parses and expands a spec (format "safe-rl-bench grid 1"); throws Error naming the problem,
+// and one of more than kMaxGridRuns runs with their number.
 // Relative `out` paths are taken relative to `base`.
 std::vector<GridRun> ExpandGrid(const nlohmann::json& spec, const std::filesystem::path& base);
 

@@ -47,11 +47,11 @@ std::vector<TuneParameter> ReadParameters(const nlohmann::json& spec, const nloh
     throw Error("tune spec: \"parameters\" must map --set keys to {\"min\", \"max\", \"init\"}");
   }
   for (const auto& [key, bounds] : spec["parameters"].items()) {
-    const std::string where = "tune spec: parameter \"" + key + "\"";
+    const std::string where = "tune spec: parameter \"" + host::Abbreviated(key) + "\"";
     if (!bounds.is_object()) throw Error(where + " must be an object {\"min\", \"max\", \"init\"}");
     for (const auto& [field, value] : bounds.items()) {
       if (field != "min" && field != "max" && field != "init")
-        throw Error(where + " has unknown key \"" + field + "\"");
+        throw Error(where + " has unknown key \"" + host::Abbreviated(field) + "\"");
     }
     if (key == "seed") throw Error(where + ": seeds come from \"seeds\", they are not searched");
     if (set.contains(key)) throw Error(where + " is also fixed in \"set\"");
@@ -85,7 +85,7 @@ TuneSpec ParseTuneSpec(const nlohmann::json& spec, const std::filesystem::path& 
                                        "method", "max_evaluations", "max_seconds", "penalty"};
   for (const auto& [k, v] : spec.items()) {
     if (std::find(std::begin(kKnown), std::end(kKnown), k) == std::end(kKnown)) {
-      throw Error("tune spec has unknown key \"" + k + "\"");
+      throw Error("tune spec has unknown key \"" + host::Abbreviated(k) + "\"");
     }
   }
   TuneSpec t;
@@ -113,6 +113,13 @@ TuneSpec ParseTuneSpec(const nlohmann::json& spec, const std::filesystem::path& 
       throw Error("tune spec: \"max_evaluations\" must be an integer from 1 to " + std::to_string(kMaxEvaluations));
     }
     t.max_evaluations = spec["max_evaluations"].get<int>();
+  }
+  // each evaluation trains every seed: bounded as a grid's runs are
+  const uint64_t runs = static_cast<uint64_t>(t.max_evaluations) * t.seeds.size();
+  if (runs > static_cast<uint64_t>(kMaxGridRuns)) {
+    throw Error("tune spec: " + std::to_string(t.max_evaluations) + " evaluations of " +
+                std::to_string(t.seeds.size()) + " seeds make " + std::to_string(runs) +
+                " runs; a search has at most " + std::to_string(kMaxGridRuns));
   }
   if (spec.contains("penalty")) {
     t.penalty = Number(spec, "penalty", "tune spec");
