@@ -186,6 +186,15 @@ ordered_json Comparisons(const ordered_json& groups, const LeaderboardOptions& o
   return out;
 }
 
+// True when `dir` may hold a run: an entry named config.json is there (whether it can be read
+// or not), or `dir` cannot be looked into. LoadRun then reads it or says why it is left out:
+// a run is never passed over in silence.
+bool MayHoldRun(const std::filesystem::path& dir) {
+  std::error_code ec;
+  const std::filesystem::file_status status = std::filesystem::symlink_status(host::RunPaths{dir}.config(), ec);
+  return std::filesystem::exists(status) || status.type() == std::filesystem::file_type::none;
+}
+
 }  // namespace
 
 std::vector<std::filesystem::path> FindRunDirectories(const std::vector<std::filesystem::path>& roots) {
@@ -193,17 +202,19 @@ std::vector<std::filesystem::path> FindRunDirectories(const std::vector<std::fil
   for (const std::filesystem::path& given : roots) {
     const std::filesystem::path root = given.lexically_normal();  // "./runs/" and "runs" are one folder
     std::error_code ec;
-    if (std::filesystem::exists(host::RunPaths{root}.config(), ec)) {
+    if (MayHoldRun(root)) {
       dirs.push_back(root);
       continue;
     }
     if (!std::filesystem::is_directory(root, ec)) throw Error("'" + root.string() + "' is not a directory");
-    for (auto it = std::filesystem::recursive_directory_iterator(root, ec);
+    // a folder that cannot be listed is visited as an entry of its parent: MayHoldRun takes it
+    for (auto it = std::filesystem::recursive_directory_iterator(
+             root, std::filesystem::directory_options::skip_permission_denied, ec);
          it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
       if (ec) throw Error("cannot search '" + root.string() + "': " + ec.message());
       // an entry that cannot be examined (a symlink loop, a dangling link) holds no run
       std::error_code entry_ec;
-      if (it->is_directory(entry_ec) && std::filesystem::exists(host::RunPaths{it->path()}.config(), entry_ec)) {
+      if (it->is_directory(entry_ec) && MayHoldRun(it->path())) {
         dirs.push_back(it->path());
         it.disable_recursion_pending();  // checkpoint/, traces/
       }

@@ -21,7 +21,9 @@ struct LeaderboardOptions {
   std::string reference;  // algorithm compared with the others ("": no comparisons)
 };
 
-// Every run directory (one holding config.json) under each of `roots`, sorted.
+// Every run directory (one holding config.json) under each of `roots`, sorted; with those
+// that may be one but cannot be read (an unreadable config.json or folder), which
+// BuildLeaderboard leaves out with the reason.
 std::vector<std::filesystem::path> FindRunDirectories(const std::vector<std::filesystem::path>& roots);
 
 // The leaderboard of the runs in `dirs`.
