@@ -28,6 +28,7 @@
 #include "framework/host/json_file.h"
 #include "framework/host/machine.h"
 #include "framework/host/plugin_registry.h"
+#include "framework/host/run_directory.h"
 #include "framework/host/run_setup.h"
 #include "framework/host/suggest.h"
 #include "framework/host/trainer.h"
@@ -208,6 +209,9 @@ int Leaderboard(const std::vector<std::string>& roots, const std::string& out, c
                 const experiment::LeaderboardOptions& options) {
   const std::vector<std::filesystem::path> dirs =
       experiment::FindRunDirectories(std::vector<std::filesystem::path>(roots.begin(), roots.end()));
+  if (!out.empty()) {
+    for (const std::filesystem::path& dir : dirs) host::RefuseRunFileAsOutput(out, dir, "-o");
+  }
   const nlohmann::ordered_json board = experiment::BuildLeaderboard(dirs, options);
   for (const auto& e : board["excluded"]) {
     std::fprintf(stderr, "left out %s: %s\n", e["dir"].get<std::string>().c_str(),

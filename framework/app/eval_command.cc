@@ -114,7 +114,7 @@ int RunEval(const EvalRequest& r, const host::PluginRegistry& registry) {
   doc["bootstrap"] = {{"resamples", kResamples}, {"level", 0.95}, {"seed", 0}};
   doc["episodes"] = list;
 
-  const std::filesystem::path dir = run.paths.root / "eval";
+  const std::filesystem::path dir = run.paths.eval_dir();
   const std::filesystem::path file = dir / ((r.name.empty() ? run.checkpoint_label + "-" + r.mode : r.name) + ".json");
   host::CreateFolder(dir, "eval folder");
   host::WriteFileAtomically(file, doc.dump(2) + "\n");

@@ -4,6 +4,7 @@
 
 #include "framework/host/checkpoint.h"
 #include "framework/host/policy_export.h"
+#include "framework/host/run_directory.h"
 #include "framework/host/trained_run.h"
 
 #include "srl_commit.h"
@@ -12,6 +13,7 @@ namespace srl::app {
 
 int RunExport(const std::string& run_dir, const std::string& checkpoint, const std::string& out,
               const host::PluginRegistry& registry) {
+  host::RefuseRunFileAsOutput(out, run_dir, "--out");
   const host::TrainedRun run = host::OpenTrainedRun(registry, run_dir, checkpoint);
   const nlohmann::ordered_json source = {{"algo", run.recorded.algo.name},
                                          {"env", run.recorded.env.name},

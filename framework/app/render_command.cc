@@ -12,6 +12,7 @@
 #include "framework/host/error.h"
 #include "framework/host/evaluation.h"
 #include "framework/host/policy_export.h"
+#include "framework/host/run_directory.h"
 #include "framework/host/trained_run.h"
 #include "shell.h"
 
@@ -106,6 +107,7 @@ void CheckRequest(const RenderRequest& r) {
   }
   // refused now rather than after the whole video is drawn
   for (const fs::path& target : {fs::path(r.out), FiguresPath(r.out)}) {
+    host::RefuseRunFileAsOutput(target, r.run, "--out");
     const fs::file_status status = fs::status(target, ec);
     if (fs::exists(status) && !fs::is_regular_file(status)) {
       throw Error("cannot write '" + target.string() + "': it exists and is not a regular file");

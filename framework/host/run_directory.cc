@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <system_error>
 
 #include "error.h"
 
@@ -21,6 +22,14 @@ std::string IterationFileName(int64_t iteration, const char* extension) {
   char name[48];
   std::snprintf(name, sizeof name, "iteration-%04lld%s", static_cast<long long>(iteration), extension);
   return name;
+}
+
+// `path` made absolute, through its symbolic links and "..", as far as they can be followed.
+std::filesystem::path Resolved(const std::filesystem::path& path) {
+  std::error_code ec;
+  const std::filesystem::path absolute = std::filesystem::absolute(path, ec);
+  const std::filesystem::path resolved = std::filesystem::weakly_canonical(absolute, ec);
+  return ec ? absolute.lexically_normal() : resolved;
 }
 
 }  // namespace
@@ -59,6 +68,29 @@ void CheckCreatable(const std::filesystem::path& root) {
   if (::access(ancestor.c_str(), W_OK | X_OK) != 0) {
     throw Error("cannot create output directory '" + root.string() + "': '" + ancestor.string() + "' is not writable");
   }
+}
+
+void RefuseRunFileAsOutput(const std::filesystem::path& out, const std::filesystem::path& root,
+                           const std::string& option) {
+  const std::filesystem::path target = Resolved(out);
+  const RunPaths run{Resolved(root)};
+  const auto within = [&](const std::filesystem::path& folder) {
+    const std::filesystem::path relative = target.lexically_relative(folder);
+    return !relative.empty() && *relative.begin() != "..";
+  };
+  bool hit = target == run.root;
+  for (const std::filesystem::path& file :
+       {run.config(), run.summary(), run.progress(), run.progress_csv(), run.error(), run.lock()}) {
+    hit = hit || target == file;
+  }
+  for (const std::filesystem::path& folder : {run.checkpoint_dir(), run.eval_dir(), run.traces_dir()}) {
+    hit = hit || within(folder);
+  }
+  if (!hit) return;
+  const std::string what = target == run.root ? "the run directory '" + root.string() + "' itself"
+                                              : "'" + (root / target.lexically_relative(run.root)).string() +
+                                                    "', a file of the run it reads";
+  throw Error(option + " '" + out.string() + "' is " + what + "; write it elsewhere");
 }
 
 namespace {
@@ -142,7 +174,7 @@ void SyncDirectory(const std::filesystem::path& dir) { OpenAndSync(dir, O_DIRECT
 void SyncFile(const std::filesystem::path& file) { OpenAndSync(file, 0, ::fdatasync, "file"); }
 
 RunLock::RunLock(const RunPaths& paths) {
-  const std::filesystem::path file = paths.root / ".lock";
+  const std::filesystem::path file = paths.lock();
   fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0) throw Error("cannot open '" + file.string() + "': " + std::strerror(errno));
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {

@@ -19,6 +19,8 @@ struct RunPaths {
   std::filesystem::path checkpoint() const { return checkpoint_dir() / "state.bin"; }
   std::filesystem::path error() const { return root / "error.json"; }
   std::filesystem::path traces_dir() const { return root / "traces"; }
+  std::filesystem::path eval_dir() const { return root / "eval"; }
+  std::filesystem::path lock() const { return root / ".lock"; }
   // traces/iteration-0010.json
   std::filesystem::path trace(int64_t iteration) const;
   // checkpoint/iteration-0100.bin: the checkpoint kept after that iteration (keep_checkpoints)
@@ -31,6 +33,13 @@ std::filesystem::path DefaultRunDirectory(const std::filesystem::path& base, con
 
 // Fails with a clear message unless `root` does not exist and can be created.
 void CheckCreatable(const std::filesystem::path& root);
+
+// Throws Error when `out`, a file a command that reads run `root` would write (named by
+// `option`, e.g. "--out"), is, through symbolic links and "..", the run directory itself or
+// one of its files (config.json, checkpoint/..., see RunPaths): reading a run never
+// overwrites it.
+void RefuseRunFileAsOutput(const std::filesystem::path& out, const std::filesystem::path& root,
+                           const std::string& option);
 
 // Creates folder `dir` and its parents as needed; throws Error naming `what` (e.g. "grid
 // folder"), the folder and the reason.

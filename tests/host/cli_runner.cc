@@ -16,6 +16,14 @@ std::string ReadText(const std::filesystem::path& path) {
   return ss.str();
 }
 
+std::map<std::string, std::string> Snapshot(const std::filesystem::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
+    if (e.is_regular_file()) files[e.path().string()] = ReadText(e.path());
+  }
+  return files;
+}
+
 TempDir::TempDir() {
   std::random_device rd;
   path_ = std::filesystem::temp_directory_path() / ("srl-test-" + std::to_string(rd()) + std::to_string(rd()));

@@ -4,6 +4,7 @@
 #define SRL_TESTS_HOST_CLI_RUNNER_H_
 
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,9 @@ class TempDir {
 };
 
 std::string ReadText(const std::filesystem::path& path);
+
+// Every regular file under `dir` (by path) and its bytes.
+std::map<std::string, std::string> Snapshot(const std::filesystem::path& dir);
 
 // progress.jsonl rows, each re-serialized without its "Time/..." keys.
 std::vector<std::string> ProgressWithoutTime(const std::filesystem::path& run_dir);

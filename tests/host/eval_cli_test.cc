@@ -131,6 +131,32 @@ TEST(Evaluation, BadRequestsAreRefusedByName) {
   EXPECT_FALSE(fs::exists(run + "/eval")) << "a refused evaluation left files";
 }
 
+// export, render and leaderboard never write over the run they read: an output that is one of
+// its files or in one of its folders, directly, through ".." or through a symbolic link, is
+// refused naming the run file; a file of another name beside them is written.
+TEST(Evaluation, OutputsNeverOverwriteTheRunTheyRead) {
+  TempDir dir;
+  const std::string run = dir / "run";
+  ASSERT_EQ(RunCli(kCartsafe + "--out " + run).code, 0);
+  const std::map<std::string, std::string> before = Snapshot(run);
+  fs::create_symlink(run + "/checkpoint/state.bin", dir / "link");
+  const std::vector<std::pair<std::string, std::string>> refused = {
+      {"export " + run + " --out " + run + "/checkpoint/state.bin", "'" + run + "/checkpoint/state.bin', a file of"},
+      {"export " + run + " --out " + run + "/checkpoint/../summary.json", "'" + run + "/summary.json', a file of"},
+      {"export " + run + " --out " + dir / "link", "'" + run + "/checkpoint/state.bin', a file of the run it reads"},
+      {"export " + run + " --out " + run, "is the run directory '" + run + "' itself"},
+      {"render " + run + " --out " + run + "/progress.csv", "'" + run + "/progress.csv', a file of the run it reads"},
+      {"leaderboard " + dir.path().string() + " -o " + run + "/config.json", "/config.json', a file of the run"}};
+  for (const auto& [args, part] : refused) {
+    const CliResult r = RunCli(args);
+    EXPECT_EQ(r.code, 1) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(part), std::string::npos) << args << "\n" << r.err;
+  }
+  EXPECT_EQ(Snapshot(run), before);
+  const CliResult beside = RunCli("export " + run + " --out " + run + "/policy.json");
+  EXPECT_EQ(beside.code, 0) << beside.err;
+}
+
 // Runs examples/run_policy on `policy` with `observations` (hexadecimal floats) as input.
 std::string RunPolicyExample(const std::string& policy, const std::string& observations, const TempDir& dir) {
   std::ofstream(dir / "obs.txt") << observations;
