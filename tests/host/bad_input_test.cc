@@ -5,6 +5,7 @@
 // crash, no raw library exception, no output folder left behind, and no change to the
 // finished run it is pointed at.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -32,6 +33,67 @@ std::string Replace(std::string text, const std::string& from, const std::string
     text.replace(at, from.size(), to);
   }
   return text;
+}
+
+// The run folders and files of the "hostile file contents" lines: nesting, NUL bytes and
+// sizes beyond what the host reads, run files that are no regular files, tampered headers.
+void MakeHostileFixtures(const fs::path& tmp) {
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  const std::string tune_head =
+      R"({"format": "safe-rl-bench tune 1", "algo": "focops", "env": "cartsafe", "out": "t", )"
+      R"("parameters": {"algo.lambda": {"min": 1, "max": 2, "init": 1.5}}, )";
+  const auto seeds = [](int n) {
+    std::string list;
+    for (int i = 0; i < n; ++i) list += (i ? "," : "") + std::to_string(i);
+    return "[" + list + "]";
+  };
+  const std::map<std::string, std::string> files = {
+      {"deep.json", "{\"gamma\": " + deep + "}"},
+      {"g_deep.json", R"({"format": "safe-rl-bench grid 1", "envs": ["cartsafe"], "algos": ["ppo"], "seeds": [0], )"
+                      R"("out": "g", "set": {"gamma": )" +
+                          deep + "}}"},
+      {"t_deep.json", tune_head + R"("seeds": [0], "set": {"gamma": )" + deep + "}}"},
+      {"nul.json", std::string("{\"gamma\": 0.9}\0{\"gamma\": 2}", 27)},
+      {"bigstring.json", "{\"truncation\": \"" + std::string(8 << 20, 'a') + "\"}"},
+      {"ctrlkey.json", R"({"gam\u001bma": 0.9})"},
+      {"longkey.json", "{\"" + std::string(1 << 20, 'k') + "\": 1}"},
+      {"hugeint.json", R"({"iterations": 123456789012345678901234567890})"},
+      {"overflow.json", R"({"iterations": 1e999})"},
+      {"negzero.json", R"({"iterations": -0.0})"},
+      {"g_many.json", R"({"format": "safe-rl-bench grid 1", "envs": ["cartsafe"], "algos": ["ppo"], "out": "g", )"
+                      R"("seeds": )" +
+                          seeds(200001) + "}"},
+      {"t_manyseeds.json", tune_head + R"("seeds": )" + seeds(5001) + "}"},
+      {"g_emptyout.json", R"({"format": "safe-rl-bench grid 1", "envs": ["cartsafe"], "algos": ["ppo"], "seeds": [0], )"
+                          R"("out": ""})"},
+  };
+  for (const auto& [name, text] : files) Write(tmp / name, text);
+  for (const auto& [dir, text] :
+       {std::pair{"gs_corrupt", std::string(R"({"format": "safe-rl-bench grid status 1", "ru)")},
+        std::pair{"gs_state", std::string(R"({"format": "safe-rl-bench grid status 1", "runs": )"
+                                          R"([{"run": "a", "dir": "a", "state": "exploded"}]})")},
+        std::pair{"gs_format", std::string(R"({"format": "safe-rl-bench grid status 9", "runs": []})")}}) {
+    fs::create_directories(tmp / dir);
+    Write(tmp / dir / "grid-status.json", text);
+  }
+  for (const char* run : {"c_deep", "c_fifo", "c_zero", "c_cfgfifo", "c_nul", "c_fmt", "c_magic", "c_bigsize"}) {
+    fs::copy(tmp / "stopped", tmp / run, fs::copy_options::recursive);
+  }
+  const std::string config = ReadText(tmp / "stopped/config.json");
+  Write(tmp / "c_deep/config.json", Replace(config, "\"gamma\": 0.99", "\"gamma\": " + deep));
+  Write(tmp / "c_nul/config.json", config + std::string(1, '\0') + "{}");
+  Write(tmp / "c_fmt/config.json", Replace(config, "safe-rl-bench run 1", "safe-rl-bench run 9"));
+  fs::remove(tmp / "c_fifo/checkpoint/state.bin");
+  ASSERT_EQ(::mkfifo((tmp / "c_fifo/checkpoint/state.bin").c_str(), 0644), 0);
+  fs::remove(tmp / "c_zero/checkpoint/state.bin");
+  fs::create_symlink("/dev/zero", tmp / "c_zero/checkpoint/state.bin");
+  fs::remove(tmp / "c_cfgfifo/config.json");
+  ASSERT_EQ(::mkfifo((tmp / "c_cfgfifo/config.json").c_str(), 0644), 0);
+  Write(tmp / "c_magic/checkpoint/state.bin", "SRLCKPT\x01" + std::string(24, 'a'));
+  // the length field after the magic, far beyond the file
+  std::string state = ReadText(tmp / "stopped/checkpoint/state.bin");
+  state[15] = '\x40';
+  Write(tmp / "c_bigsize/checkpoint/state.bin", state);
 }
 
 // The run folders and files the sweep's lines point at.
@@ -116,6 +178,7 @@ void MakeFixtures(const fs::path& tmp) {
                          "parameters": {"algo.lambda": {"min": 1, "max": 2, "init": 5}}})"},
   };
   for (const auto& [name, text] : files) Write(tmp / name, text);
+  MakeHostileFixtures(tmp);
 }
 
 struct BadInput {

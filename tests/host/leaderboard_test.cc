@@ -6,6 +6,7 @@
 #include "framework/experiment/leaderboard.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -13,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -576,6 +578,70 @@ TEST_F(LeaderboardTest, OneCorruptRunNeverSinksTheBoard) {
   EXPECT_EQ(reasons[(root_ / "odd" / "version").string()], "corrupt config.json: env.plugin_version is not a string");
   EXPECT_EQ(board["excluded"].size(), f.left_out.size() + 3);
   EXPECT_EQ(board["groups"].size(), 4u);  // as without the odd runs
+}
+
+// Run files that are not what a run wrote are left out, each with why, and none is passed
+// over in silence: a FIFO progress.jsonl and a config.json linked to /dev/zero (refused, not
+// read: no hang), a config.json that is a dangling link or a folder, rows out of order or
+// repeated, a row of megabytes, a summary.json of another format version.
+TEST_F(LeaderboardTest, RunFilesNotAsARunWroteThemAreLeftOutWithWhy) {
+  const auto run = [&](const std::string& name, uint64_t seed) {
+    RunSpec s = GroupASeed(0);
+    s.seed = seed;
+    WriteRun(root_ / name, s);
+    return root_ / name;
+  };
+  const auto rows = [](const fs::path& dir) {
+    std::vector<std::string> lines;
+    std::istringstream in(ReadFile(dir / "progress.jsonl"));
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    return lines;
+  };
+  const auto write_rows = [](const fs::path& dir, const std::vector<std::string>& lines) {
+    std::string text;
+    for (const std::string& line : lines) text += line + "\n";
+    WriteText(dir / "progress.jsonl", text);
+  };
+  const fs::path fifo = run("fifo", 30), zero = run("zero", 31), dangling = run("dangling", 32),
+                 folder = run("folder", 33), order = run("order", 34), repeated = run("repeated", 35),
+                 wide = run("wide", 36), format = run("format", 37);
+  fs::remove(fifo / "progress.jsonl");
+  ASSERT_EQ(::mkfifo((fifo / "progress.jsonl").c_str(), 0644), 0);
+  fs::remove(zero / "config.json");
+  fs::create_symlink("/dev/zero", zero / "config.json");
+  fs::remove(dangling / "config.json");
+  fs::create_symlink(root_ / "nowhere", dangling / "config.json");
+  fs::remove(folder / "config.json");
+  fs::create_directory(folder / "config.json");
+  std::vector<std::string> lines = rows(order);
+  std::swap(lines[0], lines[1]);
+  write_rows(order, lines);
+  lines = rows(repeated);
+  lines[2] = lines[1];
+  write_rows(repeated, lines);
+  lines = rows(wide);
+  lines[1].insert(1, "\"pad\": \"" + std::string(2 << 20, 'a') + "\", ");
+  write_rows(wide, lines);
+  json summary = json::parse(ReadFile(format / "summary.json"));
+  summary["format"] = "safe-rl-bench summary 2";
+  WriteText(format / "summary.json", summary.dump());
+
+  const json board = BuildLeaderboard(FindRunDirectories({root_}), WindowTwo());
+  std::map<std::string, std::string> reasons;
+  for (const json& e : board["excluded"]) reasons[e["dir"].get<std::string>()] = e["reason"].get<std::string>();
+  const auto left_out = [&](const fs::path& dir, const std::string& why) {
+    EXPECT_NE(reasons[dir.string()].find(why), std::string::npos) << dir << ": " << reasons[dir.string()];
+  };
+  left_out(fifo, "progress.jsonl': it is a FIFO, not a regular file");
+  left_out(zero, "config.json': it is a character device, not a regular file");
+  left_out(dangling, "cannot read config.json");
+  left_out(folder, "config.json': it is a folder");
+  left_out(order, "corrupt progress.jsonl (line 1 is iteration 2)");
+  left_out(repeated, "corrupt progress.jsonl (line 3 is iteration 2)");
+  left_out(wide, "corrupt progress.jsonl (line 2 is longer than 1 MiB)");
+  left_out(format, "summary.json is of format 'safe-rl-bench summary 2'");
+  EXPECT_EQ(board["excluded"].size(), 8u);
+  EXPECT_TRUE(board["groups"].empty());
 }
 
 TEST_F(LeaderboardTest, WindowOptionApplies) {
