@@ -23,7 +23,7 @@ namespace {
 const char* DryRunWhat(GridRunState state) {
   return state == GridRunState::kFinished  ? "skip (finished)"
          : state == GridRunState::kResume  ? "resume"
-         : state == GridRunState::kBlocked ? "blocked (directory without config.json)"
+         : state == GridRunState::kBlocked ? "blocked"
                                            : "run";
 }
 
@@ -45,8 +45,10 @@ void PrintDryRun(const std::vector<GridRun>& runs, const std::vector<GridRunStat
                       {"state", experiment::StateName(states[i])},
                       {"command", skipped ? json(nullptr) : json(command)}});
     } else {
-      std::printf("%-40s %s\n", DryRunWhat(states[i]),
-                  skipped ? runs[i].dir.string().c_str() : QuotedCommand(command).c_str());
+      const std::string what = states[i] == GridRunState::kBlocked ? experiment::BlockedReason(runs[i])
+                               : skipped                           ? runs[i].dir.string()
+                                                                   : QuotedCommand(command);
+      std::printf("%-40s %s\n", DryRunWhat(states[i]), what.c_str());
     }
   }
   if (as_json) std::printf("%s\n", json({{"format", "safe-rl-bench grid runs 1"}, {"runs", list}}).dump(2).c_str());

@@ -216,7 +216,7 @@ class TrainingBatch {
         Record(i, host::RunState::kFinished);
       } else if (states_[i] == GridRunState::kBlocked) {
         Record(i, host::RunState::kFailed);
-        status_[i].message = "'" + runs_[i].dir.string() + "' exists but holds no run (no config.json)";
+        status_[i].message = experiment::BlockedReason(runs_[i]);
       } else if (states_[i] == GridRunState::kResume && HeldElsewhere(runs_[i])) {
         Record(i, host::RunState::kRunningElsewhere);
         status_[i].message = "another safe-rl-bench process holds its lock";

@@ -207,11 +207,18 @@ nlohmann::json GridRunUserConfig(const GridRun& run) {
 }
 
 GridRunState StateOf(const GridRun& run) {
+  if (!host::NonFolderAt(run.dir).empty()) return GridRunState::kBlocked;
   std::error_code ec;
-  if (!std::filesystem::exists(run.dir, ec)) return GridRunState::kNew;
+  if (!std::filesystem::exists(std::filesystem::symlink_status(run.dir, ec))) return GridRunState::kNew;
   if (std::filesystem::exists(host::RunPaths{run.dir}.summary(), ec)) return GridRunState::kFinished;
   if (std::filesystem::exists(host::RunPaths{run.dir}.config(), ec)) return GridRunState::kResume;
   return GridRunState::kBlocked;
+}
+
+std::string BlockedReason(const GridRun& run) {
+  const std::string obstacle = host::NonFolderAt(run.dir);
+  return "'" + run.dir.string() + "' " +
+         (obstacle.empty() ? "exists but holds no run (no config.json)" : "is no run directory: " + obstacle);
 }
 
 const char* StateName(GridRunState state) {

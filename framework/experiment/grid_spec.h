@@ -28,7 +28,8 @@ enum class GridRunState {
   kNew,       // no directory yet
   kFinished,  // summary.json present
   kResume,    // started (config.json present) but unfinished: continue with --resume
-  kBlocked,   // the directory exists but holds no run (no config.json): left alone
+  kBlocked,   // something that holds no run is there (a folder without config.json, a file, a
+              // symbolic link that loops or leads nowhere): left alone
 };
 
 // A spec's seed list: a non-empty array of distinct non-negative integers. Messages start
@@ -48,6 +49,9 @@ std::vector<GridRun> ExpandGrid(const nlohmann::json& spec, const std::filesyste
 std::filesystem::path GridOutput(const nlohmann::json& spec, const std::filesystem::path& base);
 
 GridRunState StateOf(const GridRun& run);
+
+// Why a kBlocked run is left alone, naming its path.
+std::string BlockedReason(const GridRun& run);
 
 // The user configuration `safe-rl-bench train` builds from the run's seed and settings.
 nlohmann::json GridRunUserConfig(const GridRun& run);

@@ -47,12 +47,32 @@ std::filesystem::path DefaultRunDirectory(const std::filesystem::path& base, con
   return base / env / algo / ("seed-" + std::to_string(seed));
 }
 
+std::string NonFolderAt(const std::filesystem::path& path) {
+  std::error_code ec;
+  const std::filesystem::file_status link = std::filesystem::symlink_status(path, ec);
+  // a missing folder on the way is for the caller (nothing is there yet)
+  if (ec && ec != std::errc::no_such_file_or_directory && ec != std::errc::not_a_directory) {
+    return "it cannot be examined: " + ec.message();
+  }
+  if (!std::filesystem::exists(link)) return "";
+  const std::filesystem::file_status target = std::filesystem::status(path, ec);
+  if (std::filesystem::is_directory(target)) return "";
+  if (!std::filesystem::is_symlink(link)) {
+    return std::filesystem::is_regular_file(link) ? "a file of that name exists" : "it exists and is not a folder";
+  }
+  if (ec == std::errc::too_many_symbolic_link_levels) return "it is a symbolic link that loops";
+  if (!std::filesystem::exists(target)) {
+    return "it is a symbolic link to '" + std::filesystem::read_symlink(path, ec).string() + "', which does not exist";
+  }
+  return "it is a symbolic link to something that is not a folder";
+}
+
 void CheckCreatable(const std::filesystem::path& root) {
   std::error_code ec;
+  if (const std::string obstacle = NonFolderAt(root); !obstacle.empty()) {
+    throw Error("cannot create output directory '" + root.string() + "': " + obstacle);
+  }
   if (std::filesystem::exists(root, ec)) {
-    if (!std::filesystem::is_directory(root, ec)) {
-      throw Error("cannot create output directory '" + root.string() + "': a file of that name exists");
-    }
     if (!std::filesystem::exists(RunPaths{root}.config(), ec)) {
       throw Error("output directory '" + root.string() + "' already exists and holds no run; choose another --out");
     }

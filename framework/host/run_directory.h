@@ -31,6 +31,11 @@ struct RunPaths {
 std::filesystem::path DefaultRunDirectory(const std::filesystem::path& base, const std::string& env,
                                           const std::string& algo, uint64_t seed);
 
+// What keeps `path` from being a folder when something is there: "a file of that name
+// exists", a symbolic link that loops or leads nowhere, ...; "" when nothing or a folder
+// (through any symbolic links) is there.
+std::string NonFolderAt(const std::filesystem::path& path);
+
 // Fails with a clear message unless `root` does not exist and can be created.
 void CheckCreatable(const std::filesystem::path& root);
 

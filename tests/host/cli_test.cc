@@ -190,7 +190,7 @@ TEST(Cli, SettingsBeyondTheMemoryBudgetAreRefused) {
 }
 
 // An existing --out is refused with what is there: a run (resume it), a folder without one,
-// a file; none of them is changed.
+// a file, a symbolic link that loops or leads nowhere; none of them is changed.
 TEST(Cli, OutputDirectoryThatExistsIsRefused) {
   TempDir dir;
   const std::string train = "--algo ppo --env cartsafe" + kSmall + "--out '";
@@ -198,10 +198,15 @@ TEST(Cli, OutputDirectoryThatExistsIsRefused) {
   const std::string config = ReadText(dir.path() / "run" / "config.json");
   fs::create_directories(dir / "empty");
   std::ofstream(dir / "file") << "a file";
+  fs::create_symlink("loop", dir / "loop");
+  fs::create_symlink(dir / "nowhere", dir / "dangling");
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"run", "already exists; pass --resume"},
       {"empty", "already exists and holds no run; choose another --out"},
-      {"file", "'" + (dir / "file") + "': a file of that name exists"}};
+      {"file", "'" + (dir / "file") + "': a file of that name exists"},
+      {"loop", "'" + (dir / "loop") + "': it is a symbolic link that loops"},
+      {"dangling", "'" + (dir / "dangling") + "': it is a symbolic link to '" + (dir / "nowhere") +
+                       "', which does not exist"}};
   for (const auto& [name, part] : cases) {
     const CliResult r = RunCli(train + (dir / name) + "'");
     EXPECT_EQ(r.code, 1) << name;
@@ -210,6 +215,7 @@ TEST(Cli, OutputDirectoryThatExistsIsRefused) {
   EXPECT_EQ(ReadText(dir.path() / "run" / "config.json"), config);
   EXPECT_TRUE(fs::is_empty(dir / "empty"));
   EXPECT_EQ(ReadText(dir.path() / "file"), "a file");
+  EXPECT_FALSE(fs::exists(dir / "nowhere"));
 }
 
 // A run resumed by a build other than the one that started it goes on, with a note that its

@@ -386,6 +386,40 @@ TEST(GridCli, ADirectoryWithoutARunIsLeftAlone) {
   EXPECT_EQ(std::distance(fs::directory_iterator(run), fs::directory_iterator()), 1);
 }
 
+// A run path where something other than a folder is (a loop of symbolic links, a link to
+// nothing, a file) is reported as failed, naming it, and left as it is; the other runs go on.
+TEST(GridCli, ALinkOrAFileAtARunPathIsReportedAndLeftAlone) {
+  TempDir dir;
+  const std::string spec = WriteSpec(dir, Spec(dir, {{"seeds", {0, 1, 2, 3}}, {"algos", {"ppo"}}}));
+  const fs::path runs = dir / "grid/cartsafe/ppo";
+  fs::create_directories(runs);
+  fs::create_symlink("seed-0", runs / "seed-0");
+  fs::create_symlink(dir / "nowhere", runs / "seed-1");
+  std::ofstream(runs / "seed-2") << "mine";
+  const std::map<std::string, std::string> expected = {
+      {"seed-0", "it is a symbolic link that loops"},
+      {"seed-1", "it is a symbolic link to '" + (dir / "nowhere") + "', which does not exist"},
+      {"seed-2", "a file of that name exists"}};
+  const CliResult dry = RunGrid(spec, "--dry-run");
+  EXPECT_EQ(dry.code, 0) << dry.err;
+  EXPECT_EQ(CountLines(dry.out, "blocked "), 3u) << dry.out;
+  const CliResult r = RunGrid(spec);
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  const std::map<std::string, json> status = StatusByRun(dir / "grid");
+  for (const auto& [seed, reason] : expected) {
+    const json& s = status.at("cartsafe/ppo/" + seed);
+    EXPECT_EQ(s["state"], "failed") << s.dump();
+    EXPECT_NE(s.value("message", "").find("'" + (runs / seed).string() + "' is no run directory: " + reason),
+              std::string::npos)
+        << s.dump();
+  }
+  EXPECT_EQ(status.at("cartsafe/ppo/seed-3")["state"], "finished");
+  EXPECT_EQ(fs::read_symlink(runs / "seed-0"), "seed-0");
+  EXPECT_EQ(fs::read_symlink(runs / "seed-1"), dir / "nowhere");
+  EXPECT_FALSE(fs::exists(dir / "nowhere"));
+  EXPECT_EQ(ReadText(runs / "seed-2"), "mine");
+}
+
 TEST(GridCli, UnknownNamesAreRefusedBeforeAnythingStarts) {
   TempDir dir;
   CliResult r = RunGrid(WriteSpec(dir, Spec(dir, {{"algos", {"ppo", "ppoo"}}})));
