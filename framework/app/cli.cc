@@ -37,6 +37,7 @@
 #include "progress_display.h"
 #include "render_command.h"
 #include "shell.h"
+#include "stop_signals.h"
 #include "training_processes.h"
 #include "tune_command.h"
 
@@ -55,8 +56,7 @@ void OnSignal(int signal) {
   g_signal.store(signal);
   g_interrupted.store(true);
   // a second signal ends the process at once
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
+  for (const int stop : kStopSignals) std::signal(stop, SIG_DFL);
 }
 
 struct TrainArgs {
@@ -181,8 +181,8 @@ int Train(const TrainArgs& a, const std::vector<std::string>& plugin_dirs, const
   }
   std::fprintf(stderr, "run directory: %s\n", paths.root.string().c_str());
 
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
+  // SA_RESTART: a signal that comes while the progress is written to a pipe must not fail the write
+  const ScopedStopSignals stop_signals(OnSignal, SA_RESTART);
   StopWithParentGrid();
   ProgressDisplay display(stdout, ::isatty(STDOUT_FILENO) != 0);
   host::Trainer::Outcome outcome;

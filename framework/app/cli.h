@@ -5,7 +5,7 @@
 namespace srl::app {
 
 // Runs the command line; returns the process exit code (0 ok, 1 error, 2 usage,
-// 128 + signal when interrupted by SIGINT or SIGTERM).
+// 128 + signal when interrupted by SIGINT, SIGTERM or SIGHUP).
 int RunCli(int argc, char** argv);
 
 }  // namespace srl::app

@@ -1,33 +1,37 @@
-// A scoped handler for the two signals that ask a command to stop (SIGINT, SIGTERM), shared
-// by the grid's process loop and the tuner.
+// A scoped handler for the signals that ask a command to stop (SIGINT, SIGTERM, SIGHUP),
+// shared by `train`, the grid's process loop and the tuner.
 #ifndef SRL_APP_STOP_SIGNALS_H_
 #define SRL_APP_STOP_SIGNALS_H_
 
 #include <csignal>
+#include <cstddef>
+#include <iterator>
 
 namespace srl::app {
 
-// Installs `handler` for SIGINT and SIGTERM for its lifetime, without SA_RESTART (which
-// std::signal sets), so that a blocking call such as waitpid returns EINTR and the signal is
-// acted on at once; the previous handlers are back when it is destroyed.
+// Ctrl-C, kill's default, and the hang-up of a closed terminal or ssh session.
+inline constexpr int kStopSignals[] = {SIGINT, SIGTERM, SIGHUP};
+
+// Installs `handler` for the stop signals for its lifetime, with `flags` (by default none:
+// not SA_RESTART, so that a blocking call such as waitpid returns EINTR and the signal is
+// acted on at once); the previous handlers are back when it is destroyed.
 class ScopedStopSignals {
  public:
-  explicit ScopedStopSignals(void (*handler)(int)) {
+  explicit ScopedStopSignals(void (*handler)(int), int flags = 0) {
     struct sigaction action = {};
     action.sa_handler = handler;
+    action.sa_flags = flags;
     sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, &old_int_);
-    sigaction(SIGTERM, &action, &old_term_);
+    for (size_t i = 0; i < std::size(kStopSignals); ++i) sigaction(kStopSignals[i], &action, &old_[i]);
   }
   ~ScopedStopSignals() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
+    for (size_t i = 0; i < std::size(kStopSignals); ++i) sigaction(kStopSignals[i], &old_[i], nullptr);
   }
   ScopedStopSignals(const ScopedStopSignals&) = delete;
   ScopedStopSignals& operator=(const ScopedStopSignals&) = delete;
 
  private:
-  struct sigaction old_int_ = {}, old_term_ = {};
+  struct sigaction old_[std::size(kStopSignals)] = {};
 };
 
 }  // namespace srl::app

@@ -39,10 +39,11 @@ void StopWithParentGrid();
 using RunStatuses = std::vector<host::RunStatus>;
 
 // Runs every run that is not finished and reports after each change through `changed`.
-// SIGINT or SIGTERM stops launching, forwards one SIGINT to each child (which stops
-// resumably) and sets `interrupted`. Finished runs are not touched; a directory that exists
-// without config.json is recorded as failed and left alone; a started run whose lock another
-// process holds is recorded as running elsewhere and left alone.
+// A stop signal (SIGINT, SIGTERM, SIGHUP) stops launching, forwards one SIGINT to each child
+// (which stops resumably) and sets `interrupted`. Finished runs are not touched; a path that
+// holds no run (a folder without config.json, a file, a broken link) is recorded as failed
+// and left alone; a started run whose lock another process holds is recorded as running
+// elsewhere and left alone.
 RunStatuses RunTrainingProcesses(const std::vector<experiment::GridRun>& runs, int jobs,
                                  const std::vector<std::string>& plugin_dirs, const std::filesystem::path& log_dir,
                                  const std::function<void(const RunStatuses&)>& changed, bool& interrupted);

@@ -142,8 +142,9 @@ double Guarded(Callback& c, F&& f) {
   throw nlopt::forced_stop();
 }
 
-// Set by SIGINT or SIGTERM between training processes (during them, the grid's handler
-// stops the runs and Search::Evaluate reports it); also stops NLopt wherever it is.
+// Set by a stop signal (SIGINT, SIGTERM, SIGHUP) between training processes (during them,
+// the grid's handler stops the runs and Search::Evaluate reports it); also stops NLopt
+// wherever it is.
 std::atomic<bool> g_tune_interrupted{false};
 nlopt::opt* g_tune_opt = nullptr;
 void OnTuneSignal(int) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -377,6 +378,24 @@ TEST(Cli, AnUnwritableStandardOutputIsAnError) {
               std::string::npos)
         << args << ": " << ReadText(dir.path() / "err");
   }
+}
+
+// SIGHUP (a closed terminal or ssh session) stops a run as SIGINT and SIGTERM do: after the
+// current iteration, checkpointed, with exit code 128 + 1, and resumable to the end.
+TEST(Cli, HangUpStopsTrainingResumably) {
+  TempDir dir;
+  const std::string run = dir / "run";
+  const std::string script = "'" + std::string(SRL_CLI_PATH) + "' --algo ppo --env cartsafe --iterations 2000" +
+                             " --set steps_per_iteration=512 --out '" + run + "' </dev/null >/dev/null 2>'" +
+                             (dir / "err") + "' & pid=$!; i=0; while [ $i -lt 400 ] && ! [ -s '" + run +
+                             "/progress.jsonl' ]; do sleep 0.05; i=$((i+1)); done; kill -s HUP $pid; wait $pid";
+  const int status = std::system(script.c_str());
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGHUP) << ReadText(dir / "err");
+  EXPECT_NE(ReadText(dir / "err").find("stopped; continue with"), std::string::npos) << ReadText(dir / "err");
+  EXPECT_FALSE(fs::exists(run + "/summary.json"));
+  const CliResult resumed = RunCli("train --resume '" + run + "' --stop-after 1");
+  EXPECT_EQ(resumed.code, 0) << resumed.err;
 }
 
 TEST(Cli, ListReportsRefusedPlugins) {

@@ -316,6 +316,13 @@ TEST(GridCli, CtrlCStopsItsRunsResumably) {
   ExpectStoppedResumably(dir);
 }
 
+// A closed terminal or ssh session (SIGHUP) stops the grid as Ctrl-C does.
+TEST(GridCli, HangUpStopsItsRunsResumably) {
+  TempDir dir;
+  EXPECT_EQ(InterruptGrid(dir, "kill -s HUP $pid"), 130);
+  ExpectStoppedResumably(dir);
+}
+
 // A grid killed outright (SIGKILL, no chance to forward anything) leaves no training
 // process behind: each gets SIGTERM from the kernel and stops resumably.
 TEST(GridCli, KillNineOfTheGridStopsItsRunsResumably) {

@@ -161,24 +161,26 @@ std::string LongSearch(const TempDir& dir, const json& patch) {
   return path;
 }
 
-// SIGTERM stops the search wherever it is (in NLopt, between runs or in a run) and leaves
-// tune.json consistent, marked interrupted.
+// SIGTERM or SIGHUP stops the search wherever it is (in NLopt, between runs or in a run) and
+// leaves tune.json consistent, marked interrupted.
 TEST(TuneCli, ASignalStopsTheSearchAndLeavesTuneJsonConsistent) {
-  TempDir dir;
-  const std::string path = LongSearch(dir, json::object());
-  const std::string tune_json = dir / "tune/tune.json";
-  const std::string script = "'" + std::string(SRL_CLI_PATH) + "' tune '" + path +
-                             "' </dev/null >/dev/null 2>&1 & pid=$!; "
-                             "i=0; while [ $i -lt 600 ] && ! grep -q '\"evaluation\": 2' '" +
-                             tune_json +
-                             "' 2>/dev/null; do sleep 0.05; i=$((i+1)); done; kill -s TERM $pid; wait $pid; exit $?";
-  const int status = std::system(script.c_str());
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 130);
-  const json result = json::parse(ReadText(tune_json));
-  EXPECT_EQ(result["state"], "interrupted");
-  EXPECT_GE(result["evaluations"].size(), 2u);
-  EXPECT_LT(result["evaluations"].size(), 500u);
+  for (const std::string signal : {"TERM", "HUP"}) {
+    TempDir dir;
+    const std::string path = LongSearch(dir, json::object());
+    const std::string tune_json = dir / "tune/tune.json";
+    const std::string script = "'" + std::string(SRL_CLI_PATH) + "' tune '" + path +
+                               "' </dev/null >/dev/null 2>&1 & pid=$!; "
+                               "i=0; while [ $i -lt 600 ] && ! grep -q '\"evaluation\": 2' '" +
+                               tune_json + "' 2>/dev/null; do sleep 0.05; i=$((i+1)); done; kill -s " + signal +
+                               " $pid; wait $pid; exit $?";
+    const int status = std::system(script.c_str());
+    ASSERT_TRUE(WIFEXITED(status)) << signal;
+    EXPECT_EQ(WEXITSTATUS(status), 130) << signal;
+    const json result = json::parse(ReadText(tune_json));
+    EXPECT_EQ(result["state"], "interrupted") << signal;
+    EXPECT_GE(result["evaluations"].size(), 2u) << signal;
+    EXPECT_LT(result["evaluations"].size(), 500u) << signal;
+  }
 }
 
 // max_seconds bounds the search's wall time: with evaluations longer than the budget, the
