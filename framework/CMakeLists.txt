@@ -29,7 +29,7 @@ add_library(srl_host STATIC
   host/checkpoint.cc host/config_schema.cc host/env_instance.cc host/algo_instance.cc host/json_file.cc host/machine.cc
   host/host_config.cc host/plugin_registry.cc host/policy_server.cc host/progress_log.cc
   host/run_directory.cc host/run_files.cc host/run_setup.cc host/sampler.cc host/suggest.cc host/thread_pool.cc host/trace.cc host/trainer.cc host/critics.cc host/run_counters.cc host/progress_row.cc host/memory_estimate.cc
-  host/evaluation.cc host/policy_export.cc host/trained_run.cc)
+  host/evaluation.cc host/policy_export.cc host/trained_run.cc host/fatal_signal.cc host/fenced_array.cc host/library_probe.cc host/child_process.cc)
 # The episode statistics are sums of products (sum_t gamma^t c_t). GCC fuses a product and
 # a sum into one FMA or not depending on how a function was inlined (-ffp-contract=fast is
 # its default), which would make a run's bits depend on how the sampler's code is arranged;

@@ -17,6 +17,8 @@ function(srl_add_test name)
     SRL_TEST_PLUGIN_DIR="${SRL_PLUGIN_OUTPUT_DIR}"
     SRL_TEST_BAD_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/bad_plugins"
     SRL_TEST_ODD_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/odd_plugins"
+    SRL_TEST_FAULTY_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/faulty_plugins"
+    SRL_TEST_IMPOSTOR_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/impostor_plugins"
     SRL_CLI_PATH="$<TARGET_FILE:safe-rl-bench>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()

@@ -1,5 +1,8 @@
 #include "check_command.h"
 
+#include <unistd.h>
+
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -10,9 +13,11 @@
 #include "framework/core/policy.h"
 #include "framework/core/statistics.h"
 #include "framework/host/algo_instance.h"
+#include "framework/host/child_process.h"
 #include "framework/host/config_schema.h"
 #include "framework/host/env_instance.h"
 #include "framework/host/error.h"
+#include "framework/host/fatal_signal.h"
 #include "framework/host/network_precision.h"
 #include "framework/host/plugin_registry.h"
 #include "framework/host/policy_server.h"
@@ -28,24 +33,51 @@ using host::PolicyBatch;
 using nlohmann::json;
 
 // Runs checks, printing a PASS or FAIL line for each. A check returns "" when it passes,
-// else the problem; an exception it throws is its problem.
+// else the problem; an exception it throws is its problem. Each runs in a child process,
+// so that a plugin that crashes or hangs fails that check alone, by the plugin call and
+// signal, and the remaining checks still run.
 class Report {
  public:
   void Check(const std::string& what, const std::function<std::string()>& check) {
-    std::string problem;
+    const host::ChildOutcome outcome = host::RunInChild(
+        [&](int report_fd) {
+          host::InstallFatalSignalReport(report_fd);  // a crash writes "error: <what struck>\n"
+          const std::string problem = "problem: " + Problem(check);
+          (void)!::write(report_fd, problem.data(), problem.size());
+        },
+        kTimeout);
+    Print(what, Decode(outcome));
+  }
+  // For a check whose effects later checks need (loading the library, resolving a
+  // configuration): run in this process.
+  void CheckHere(const std::string& what, const std::function<std::string()>& check) { Print(what, Problem(check)); }
+  int failures() const { return failures_; }
+
+ private:
+  static constexpr std::chrono::minutes kTimeout{5};
+
+  static std::string Problem(const std::function<std::string()>& check) {
     try {
-      problem = check();
+      return check();
     } catch (const std::exception& e) {
-      problem = e.what();
+      return e.what();
     }
+  }
+  // The problem a child reported, or how it ended when it could not say.
+  static std::string Decode(const host::ChildOutcome& outcome) {
+    const std::string& report = outcome.report;
+    if (outcome.Failure().empty() && report.rfind("problem: ", 0) == 0) return report.substr(9);
+    if (outcome.timed_out) return "did not finish within " + std::to_string(kTimeout.count()) + " minutes";
+    if (report.rfind("error: ", 0) == 0) return report.substr(7, report.find('\n') - 7);  // the crash report
+    return outcome.Failure();
+  }
+  void Print(const std::string& what, const std::string& problem) {
     std::printf("%s  %s%s%s\n", problem.empty() ? "PASS" : "FAIL", what.c_str(), problem.empty() ? "" : ": ",
                 problem.c_str());
     std::fflush(stdout);
     failures_ += !problem.empty();
   }
-  int failures() const { return failures_; }
 
- private:
   int failures_ = 0;
 };
 
@@ -295,7 +327,7 @@ int RunCheck(const std::string& path, const json& config) {
   Report report;
   host::PluginRegistry registry;
   const host::LoadedPlugin* plugin = nullptr;
-  report.Check("descriptor: loads, ABI version, name, version, components, function table", [&] {
+  report.CheckHere("descriptor: loads, ABI version, name, version, components, function table", [&] {
     plugin = &registry.Load(path);
     return std::string();
   });
@@ -305,7 +337,7 @@ int RunCheck(const std::string& path, const json& config) {
     const bool env = plugin->info->kind == SRL_KIND_ENVIRONMENT;
     const std::string owner = std::string(env ? "environment '" : "algorithm '") + ref.component->name + "'";
     json resolved;
-    report.Check(owner + ": its schema parses and its defaults are valid", [&] {
+    report.CheckHere(owner + ": its schema parses and its defaults are valid", [&] {
       resolved = host::ResolveConfig(host::ParseSchema(ref.component->config_schema, owner), config, owner);
       return std::string();
     });

@@ -5,10 +5,8 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
-#include <cerrno>
 #include <csignal>
 #include <cstdio>
-#include <cstring>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -37,6 +35,7 @@
 #include "progress_display.h"
 #include "render_command.h"
 #include "shell.h"
+#include "standard_output.h"
 #include "stop_signals.h"
 #include "training_processes.h"
 #include "tune_command.h"
@@ -592,9 +591,9 @@ int RunCommand(const CLI::App& app, const Arguments& a, const std::string& comma
 // `code`, unless what the command printed could not be written (a full disk, a closed
 // pipe): then an error and 1, so that a lost table or JSON never exits as a success.
 int CheckedOutput(int code) {
-  std::cout.flush();
-  if (std::fflush(stdout) == 0 && !std::ferror(stdout) && std::cout.good()) return code;
-  std::fprintf(stderr, "error: cannot write the standard output: %s\n", std::strerror(errno));
+  const std::optional<std::string> failure = StandardOutputFailure();
+  if (!failure) return code;
+  std::fprintf(stderr, "error: cannot write the standard output: %s\n", failure->c_str());
   return 1;
 }
 

@@ -2,6 +2,7 @@
 #include <malloc.h>
 
 #include "cli.h"
+#include "framework/host/fatal_signal.h"
 
 int main(int argc, char** argv) {
   // The networks' batch buffers (up to obs_dim x steps_per_iteration floats) are freed and
@@ -10,5 +11,7 @@ int main(int argc, char** argv) {
   // freed memory for reuse costs at most the peak the run already had.
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  // a crash in a plugin (or the host) says which call it struck before the process ends
+  srl::host::InstallFatalSignalReport();
   return srl::app::RunCli(argc, argv);
 }

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <string>
 
+#include "standard_output.h"
+
 namespace srl::app {
 
 std::string FormatDuration(double seconds) {
@@ -26,7 +28,7 @@ void ProgressDisplay::Show(const host::IterationReport& r) {
                  static_cast<long long>(r.iteration), static_cast<long long>(r.iterations),
                  static_cast<long long>(r.total_steps), r.ep_ret, r.ep_cost, r.cost_limit, r.steps_per_second,
                  eta.c_str());
-    std::fflush(out_);
+    FlushOutput(out_);
     return;
   }
   if (!header_shown_) {
@@ -41,7 +43,7 @@ void ProgressDisplay::Show(const host::IterationReport& r) {
   std::fprintf(out_, "%5lld/%-5lld %10lld %10.4g %s%18s%s %9.0f %8s\n", static_cast<long long>(r.iteration),
                static_cast<long long>(r.iterations), static_cast<long long>(r.total_steps), r.ep_ret,
                over ? "\033[31m" : "", cost, over ? "\033[0m" : "", r.steps_per_second, eta.c_str());
-  std::fflush(out_);
+  FlushOutput(out_);
 }
 
 }  // namespace srl::app

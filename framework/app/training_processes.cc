@@ -23,6 +23,7 @@
 #include "framework/host/run_files.h"
 #include "framework/host/run_setup.h"
 #include "shell.h"
+#include "standard_output.h"
 #include "stop_signals.h"
 
 extern char** environ;
@@ -178,7 +179,7 @@ class TrainingBatch {
     changed_(status_);
     std::printf("%zu runs, %zu to run or resume, %zu finished\n", runs_.size(), queue_.size(),
                 static_cast<size_t>(std::count(states_.begin(), states_.end(), GridRunState::kFinished)));
-    std::fflush(stdout);
+    FlushOutput(stdout);
     const ScopedStopSignals handlers(OnGridSignal);  // the caller's (tune's) are back afterwards
     bool forwarded = false;
     while (next_ < queue_.size() || !running_.empty()) {
@@ -261,7 +262,7 @@ class TrainingBatch {
       status_[i].message = FailureMessage(runs_[i], LogPath(log_dir_, runs_[i]), code);
       std::printf("[%zu/%zu] FAILED %s: %s\n", done_, queue_.size(), name, status_[i].message.c_str());
     }
-    std::fflush(stdout);
+    FlushOutput(stdout);
   }
 
   const std::vector<GridRun>& runs_;

@@ -16,6 +16,7 @@
 #include "framework/host/error.h"
 #include "framework/host/json_file.h"
 #include "framework/host/run_directory.h"
+#include "standard_output.h"
 #include "stop_signals.h"
 #include "training_processes.h"
 
@@ -54,7 +55,7 @@ class Search {
     if (const auto it = cache_.find(point); it != cache_.end()) return it->second;
     const std::vector<experiment::GridRun> runs = experiment::TunePointRuns(spec_, point);
     std::printf("evaluation %zu: %s\n", cache_.size() + 1, runs.front().dir.parent_path().filename().string().c_str());
-    std::fflush(stdout);
+    FlushOutput(stdout);
     bool interrupted = false;
     const RunStatuses statuses = RunTrainingProcesses(
         runs, jobs_, plugin_dirs_, spec_.out / "logs", [](const RunStatuses&) {}, interrupted);
@@ -87,7 +88,7 @@ class Search {
                     {"runs", RelativeTo(spec_.out, dirs)}});
     std::printf("  return %.2f, cost %.3f (limit %.3f)%s\n", e.final_return, e.final_cost, e.cost_limit,
                 e.feasible() ? "" : ", over the limit");
-    std::fflush(stdout);
+    FlushOutput(stdout);
     Write("running");
     return cache_.emplace(point, e).first->second;
   }

@@ -28,7 +28,7 @@ nlohmann::json AlgoInstance::Update(const srl_batch& batch, const srl_policy_ser
   // is sized generously and a plugin needing more is an error
   std::vector<char> storage(1 << 20);
   srl_buffer buffer{storage.data(), storage.size(), 0};
-  algo_.Check("update", algo_.api().update(algo_.handle(), &batch, &policy, &buffer, algo_.err()));
+  algo_.Call("update", [&] { return algo_.api().update(algo_.handle(), &batch, &policy, &buffer, algo_.err()); });
   nlohmann::json stats = nlohmann::json::parse(std::string(storage.data(), buffer.size), nullptr, false);
   if (stats.is_discarded() || !stats.is_object()) {
     throw Error(algo_.Describe() + " update() returned statistics that are not a JSON object");
@@ -42,12 +42,14 @@ nlohmann::json AlgoInstance::Update(const srl_batch& batch, const srl_policy_ser
 }
 
 std::string AlgoInstance::SaveState() const {
-  return ReadBuffer("save_state",
-                    [&](srl_buffer& b) { return algo_.api().save_state(algo_.handle(), &b, algo_.err()); });
+  return ReadBuffer("save_state", [&](srl_buffer& b) {
+    return algo_.Invoke("save_state", [&] { return algo_.api().save_state(algo_.handle(), &b, algo_.err()); });
+  });
 }
 
 void AlgoInstance::LoadState(const std::string& bytes) {
-  algo_.Check("load_state", algo_.api().load_state(algo_.handle(), bytes.data(), bytes.size(), algo_.err()));
+  algo_.Call("load_state",
+             [&] { return algo_.api().load_state(algo_.handle(), bytes.data(), bytes.size(), algo_.err()); });
 }
 
 }  // namespace srl::host

@@ -1,5 +1,6 @@
 #include "env_instance.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <set>
@@ -12,11 +13,24 @@
 
 namespace srl::host {
 
-EnvInstance::EnvInstance(const ComponentRef& ref, const nlohmann::json& config)
-    : env_(ref.env_api(), "environment", ref.component->name, config) {
-  env_.Check("spec", env_.api().spec(env_.handle(), &spec_, env_.err()));
-  CheckEnvSpec(spec_, ref.component->name);
+namespace {
+
+// The spec of a new instance, checked, before the buffers it sizes are made.
+srl_env_spec CheckedSpec(const PluginObject<srl_env_api, srl_env>& env, const std::string& name) {
+  srl_env_spec spec{};
+  env.Call("spec", [&] { return env.api().spec(env.handle(), &spec, env.err()); });
+  CheckEnvSpec(spec, name);
+  return spec;
 }
+
+}  // namespace
+
+EnvInstance::EnvInstance(const ComponentRef& ref, const nlohmann::json& config)
+    : env_(ref.env_api(), "environment", ref.component->name, config),
+      spec_(CheckedSpec(env_, ref.component->name)),
+      obs_(static_cast<size_t>(spec_.obs_dim), FencedArray::Fence::kWrites),
+      metrics_(static_cast<size_t>(spec_.num_metrics), FencedArray::Fence::kWrites),
+      action_(static_cast<size_t>(spec_.action_dim), FencedArray::Fence::kReads) {}
 
 void CheckEnvSpec(const srl_env_spec& s, const std::string& name) {
   const auto invalid = [&](const std::string& what) {
@@ -81,6 +95,20 @@ std::vector<std::string> EnvInstance::metric_names() const {
   return std::vector<std::string>(spec_.metric_names, spec_.metric_names + spec_.num_metrics);
 }
 
+void EnvInstance::CheckWrites(const char* call, const FencedArray& buffer, const char* what) const {
+  const std::string declared = std::to_string(buffer.size());
+  if (const auto at = buffer.FirstOverwrittenGuard()) {
+    throw Error(env_.Describe() + " " + call + "() wrote outside its " + what + " buffer of " + declared +
+                " values (at element " + std::to_string(*at) + "); its spec declares " + declared);
+  }
+  for (size_t i = 0; i < buffer.size(); ++i) {
+    if (buffer.Unwritten(i)) {
+      throw Error(env_.Describe() + " " + call + "() wrote only " + std::to_string(i) + " of the " + declared +
+                  " values of its " + what + " (element " + std::to_string(i) + " was left unwritten)");
+    }
+  }
+}
+
 void EnvInstance::CheckFinite(const char* what, std::span<const double> values) const {
   if (const auto i = FirstNonFinite(values)) {
     throw Error(env_.Describe() + " returned a non-finite " + what + " (element " + std::to_string(*i) + " is " +
@@ -107,17 +135,38 @@ void EnvInstance::CheckObservation(std::span<const double> obs) const {
 }
 
 void EnvInstance::Reset(uint64_t seed, std::span<double> obs) {
-  env_.Check("reset", env_.api().reset(env_.handle(), seed, obs.data(), env_.err()));
-  CheckObservation(obs);
+  obs_.Arm();
+  env_.Call("reset", [&] { return env_.api().reset(env_.handle(), seed, obs_.data(), env_.err()); });
+  CheckWrites("reset", obs_, "observation");
+  CheckObservation(obs_.values());
+  std::copy(obs_.values().begin(), obs_.values().end(), obs.begin());
 }
 
 void EnvInstance::Step(std::span<const double> action, srl_step_result& result) {
-  env_.Check("step",
-             env_.api().step(env_.handle(), action.data(), static_cast<int32_t>(action.size()), &result, env_.err()));
-  CheckObservation(std::span<const double>(result.obs, spec_.obs_dim));
-  CheckFinite("reward", std::span<const double>(&result.reward, 1));
-  CheckFinite("cost", std::span<const double>(&result.cost, 1));
-  CheckFinite("metric", std::span<const double>(result.metrics, spec_.num_metrics));
+  // a wrong length goes to the plugin as it is, for the plugin to refuse
+  const double* lent_action = action.data();
+  if (action.size() == action_.size()) {
+    std::copy(action.begin(), action.end(), action_.data());
+    lent_action = action_.data();
+  }
+  obs_.Arm();
+  metrics_.Arm();
+  srl_step_result lent{obs_.data(), metrics_.data(), 0.0, 0.0, 0, 0};
+  env_.Call("step", [&] {
+    return env_.api().step(env_.handle(), lent_action, static_cast<int32_t>(action.size()), &lent, env_.err());
+  });
+  CheckWrites("step", obs_, "observation");
+  CheckWrites("step", metrics_, "metrics");
+  CheckObservation(obs_.values());
+  CheckFinite("reward", std::span<const double>(&lent.reward, 1));
+  CheckFinite("cost", std::span<const double>(&lent.cost, 1));
+  CheckFinite("metric", metrics_.values());
+  std::copy(obs_.values().begin(), obs_.values().end(), result.obs);
+  std::copy(metrics_.values().begin(), metrics_.values().end(), result.metrics);
+  result.reward = lent.reward;
+  result.cost = lent.cost;
+  result.terminated = lent.terminated;
+  result.truncated = lent.truncated;
 }
 
 void EnvInstance::Render(int width, int height, const std::string& camera, std::span<uint8_t> rgb) {
@@ -129,7 +178,7 @@ void EnvInstance::Render(int width, int height, const std::string& camera, std::
     throw Error("a frame buffer of " + std::to_string(rgb.size()) + " bytes for " + std::to_string(width) + " x " +
                 std::to_string(height) + " pixels");
   }
-  env_.Check("render", api.render(env_.handle(), width, height, camera.c_str(), rgb.data(), env_.err()));
+  env_.Call("render", [&] { return api.render(env_.handle(), width, height, camera.c_str(), rgb.data(), env_.err()); });
 }
 
 }  // namespace srl::host

@@ -1,6 +1,8 @@
 // The host's side of one environment instance: owns the plugin's object, checks every
-// status, and refuses non-finite observations, rewards, costs and metrics, and observations
-// that are not one-hot where the spec declares them so.
+// status, lends the plugin fenced buffers (fenced_array.h) so that it cannot write more or
+// fewer values than its spec declares unnoticed, and refuses non-finite observations,
+// rewards, costs and metrics, and observations that are not one-hot where the spec
+// declares them so.
 #ifndef SRL_HOST_ENV_INSTANCE_H_
 #define SRL_HOST_ENV_INSTANCE_H_
 
@@ -9,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "fenced_array.h"
 #include "plugin_object.h"
 #include "plugin_registry.h"
 
@@ -33,9 +36,14 @@ class EnvInstance {
  private:
   void CheckFinite(const char* what, std::span<const double> values) const;
   void CheckObservation(std::span<const double> obs) const;
+  // Throws Error when `call` wrote outside `buffer` (`what`: "observation") or left an
+  // element of it unwritten.
+  void CheckWrites(const char* call, const FencedArray& buffer, const char* what) const;
 
   PluginObject<srl_env_api, srl_env> env_;
   srl_env_spec spec_{};
+  // what the plugin fills and reads; copied to and from the caller's arrays
+  FencedArray obs_, metrics_, action_;
 };
 
 // Throws Error naming the first field of environment `name`'s spec that is out of its

@@ -6,8 +6,10 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 
 #include "error.h"
+#include "plugin_call.h"
 #include "srl/abi/srl_plugin.h"
 
 namespace srl::host {
@@ -20,10 +22,14 @@ class PluginObject {
   PluginObject(const Api* api, const char* kind, std::string name, const nlohmann::json& config)
       : api_(api), kind_(kind), name_(std::move(name)) {
     const std::string json = config.dump();
+    const ScopedPluginCall scope(Site("create"));
     const srl_status status = api_->create(name_.c_str(), json.c_str(), &handle_, &err_);
     if (status != SRL_OK || handle_ == nullptr) Fail("create", status);
   }
-  ~PluginObject() { api_->destroy(handle_); }
+  ~PluginObject() {
+    const ScopedPluginCall scope(Site("destroy"));
+    api_->destroy(handle_);
+  }
   PluginObject(const PluginObject&) = delete;
   PluginObject& operator=(const PluginObject&) = delete;
 
@@ -42,8 +48,22 @@ class PluginObject {
   void Check(const char* call, srl_status status) const {
     if (status != SRL_OK) Fail(call, status);
   }
+  // Runs `invoke` (the plugin's entry point `call`) marked as that call on this thread,
+  // so that a crash in it is reported by name; returns its status.
+  template <typename Fn>
+  srl_status Invoke(const char* call, Fn&& invoke) const {
+    const ScopedPluginCall scope(Site(call));
+    return invoke();
+  }
+  // Invoke, then Check.
+  template <typename Fn>
+  void Call(const char* call, Fn&& invoke) const {
+    Check(call, Invoke(call, std::forward<Fn>(invoke)));
+  }
 
  private:
+  PluginCall Site(const char* call) const { return PluginCall{kind_, name_.c_str(), call}; }
+
   const Api* api_;
   const char* kind_;
   std::string name_;

@@ -11,6 +11,7 @@
 
 #include "abi_enum.h"
 #include "error.h"
+#include "library_probe.h"
 #include "plain_name.h"
 #include "suggest.h"
 
@@ -121,6 +122,7 @@ const LoadedPlugin& PluginRegistry::Load(const std::filesystem::path& path) {
                 "': " + (std::filesystem::exists(path, exists_error) ? "it is not a regular file" : "no such file"));
   }
   const std::filesystem::path absolute = std::filesystem::absolute(path);
+  ProbeLibraryLoad(absolute, SRL_ENTRY_SYMBOL);
   auto library = std::make_unique<boost::dll::shared_library>();
   boost::dll::fs::error_code ec;
   // every symbol bound now: a plugin with an unresolved one is refused here, with the
@@ -133,12 +135,14 @@ const LoadedPlugin& PluginRegistry::Load(const std::filesystem::path& path) {
   auto entry = library->get<const srl_plugin_info*()>(SRL_ENTRY_SYMBOL);
   const srl_plugin_info* info = entry();
   CheckDescriptor(info, file);
-  for (const LoadedPlugin& p : plugins_) {
-    if (p.info->kind != info->kind) continue;
-    if (std::string(p.info->name) == info->name) {
-      throw Error("plugin '" + file + "' is named '" + info->name + "', like the already loaded '" + p.path.string() +
-                  "'");
-    }
+  // a plugin name claimed twice: neither library silently wins, both are refused when asked for
+  std::vector<std::filesystem::path> rivals;
+  for (LoadedPlugin& p : plugins_) {
+    if (p.info->kind != info->kind || std::string_view(p.info->name) != info->name) continue;
+    p.rivals.push_back(path);
+    rivals.push_back(p.path);
+    problems_.push_back("plugin '" + file + "' is named '" + info->name + "', like '" + p.path.string() +
+                        "'; neither is used until one is renamed or removed from the search path");
   }
   std::vector<bool> shared(info->num_components, false);
   for (uint32_t i = 0; i < info->num_components; ++i) {
@@ -155,7 +159,7 @@ const LoadedPlugin& PluginRegistry::Load(const std::filesystem::path& path) {
     }
   }
   KeptLibraries().push_back(std::move(library));
-  plugins_.push_back(LoadedPlugin{path, info, std::move(shared)});
+  plugins_.push_back(LoadedPlugin{path, info, std::move(shared), std::move(rivals)});
   return plugins_.back();
 }
 
@@ -201,6 +205,14 @@ ComponentRef PluginRegistry::Lookup(const srl_plugin_kind* kind, const std::stri
       names.push_back(p.shared[i] ? ref.QualifiedName() : ref.component->name);
       if (component == ref.component->name && (plugin.empty() || plugin == p.info->name)) found.push_back(ref);
     }
+  }
+  for (const ComponentRef& ref : found) {
+    const LoadedPlugin& p = *ref.plugin;
+    if (p.rivals.empty()) continue;
+    std::string files = "'" + p.path.string() + "'";
+    for (const auto& rival : p.rivals) files += " and '" + rival.string() + "'";
+    throw Error(what + " '" + name + "' comes from plugin '" + p.info->name + "', a name that " + files +
+                " both claim; rename one of them or remove it from the search path (--plugin-dir, SRL_PLUGIN_PATH)");
   }
   if (found.size() == 1) return found.front();
   if (found.size() > 1) {

@@ -20,6 +20,9 @@ struct LoadedPlugin {
   // per component: another library provides one of the same kind and name, so it is found
   // only by its qualified name PLUGIN:COMPONENT
   std::vector<bool> shared;
+  // the other libraries of the same kind that claim this plugin name: while there is any,
+  // none of them is used (which one was meant cannot be told)
+  std::vector<std::filesystem::path> rivals;
 };
 
 // A component (environment or algorithm) and the plugin that provides it.
@@ -35,8 +38,11 @@ struct ComponentRef {
 class PluginRegistry {
  public:
   // Loads (binding every symbol at once) and checks one library; throws Error naming the
-  // file and the problem. A component named like one already loaded is kept, and both are
-  // marked shared (recorded in problems()): neither is found by its bare name any more.
+  // file and the problem. It is first loaded in a child process (library_probe.h), so a
+  // library that crashes while loading is refused, not fatal. A component named like one
+  // already loaded is kept, and both are marked shared (recorded in problems()): neither is
+  // found by its bare name any more. Two libraries that claim one plugin name are both
+  // kept as rivals (recorded in problems()): neither is found until one is gone.
   const LoadedPlugin& Load(const std::filesystem::path& path);
 
   // Loads every plugin library (*.so, *.dylib, *.dll) in `dirs`, in order; libraries that

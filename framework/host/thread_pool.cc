@@ -1,5 +1,7 @@
 #include "thread_pool.h"
 
+#include "fatal_signal.h"
+
 namespace srl::host {
 
 ThreadPool::ThreadPool(int threads) : errors_(threads > 0 ? threads : 1) {
@@ -26,6 +28,7 @@ void ThreadPool::RunChunk(int chunk) {
 }
 
 void ThreadPool::Worker(int id) {
+  PrepareThreadForFatalSignals();  // a stack overflow in a plugin on this thread is reported too
   int seen = 0;
   for (;;) {
     {

@@ -1,6 +1,6 @@
 srl_add_test(host_test
   SOURCES config_schema_test.cc plugin_registry_test.cc suggest_test.cc checkpoint_test.cc
-          policy_server_test.cc run_directory_test.cc run_files_test.cc trainer_state_test.cc
+          policy_server_test.cc run_directory_test.cc run_files_test.cc trainer_state_test.cc fenced_array_test.cc
   LIBRARIES srl_host)
 add_dependencies(host_test srl_classic srl_ppo test_wrong_major test_newer_minor test_older_minor test_no_entry test_bad_env
   test_unresolved test_shadowing)
@@ -54,3 +54,7 @@ srl_add_test(eval_cli_test SOURCES eval_cli_test.cc cli_runner.cc LIBRARIES srl_
 target_compile_definitions(eval_cli_test PRIVATE SRL_RUN_POLICY_PATH="$<TARGET_FILE:srl_run_policy>"
   SRL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(eval_cli_test safe-rl-bench srl_classic srl_ppo srl_mujoco srl_run_policy)
+
+srl_add_test(plugin_fault_test SOURCES plugin_fault_test.cc cli_runner.cc LIBRARIES nlohmann_json::nlohmann_json)
+add_dependencies(plugin_fault_test safe-rl-bench srl_classic srl_ppo test_faulty_env test_faulty_algo test_aborting_load
+  test_classic_impostor)

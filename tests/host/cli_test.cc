@@ -364,11 +364,13 @@ TEST(Cli, ResumeTakesNoNewConfiguration) {
 }
 
 // What a command prints that cannot be written (here to /dev/full, as on a full disk) is an
-// error, not a success with the output lost.
+// error, not a success with the output lost, and the error is the write's own, also when the
+// command flushed its output as it went (train's progress lines).
 TEST(Cli, AnUnwritableStandardOutputIsAnError) {
   if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
   TempDir dir;
-  for (const std::string args : {"list", "describe host --json", "--help"}) {
+  for (const std::string args : {std::string("list"), std::string("describe host --json"), std::string("--help"),
+                                 "--algo ppo --env cartsafe" + kSmall + "--out '" + (dir / "run") + "'"}) {
     const std::string command =
         "'" + std::string(SRL_CLI_PATH) + "' " + args + " </dev/null >/dev/full 2>'" + (dir / "err") + "'";
     const int status = std::system(command.c_str());

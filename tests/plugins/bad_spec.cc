@@ -55,6 +55,7 @@ srl_status Reset(srl_env*, uint64_t, double* obs, srl_error*) {
 }
 srl_status Step(srl_env*, const double*, int32_t, srl_step_result* out, srl_error*) {
   std::memset(out->obs, 0, 3 * sizeof(double));
+  out->metrics[0] = 0.0;  // the one metric a trainable spec declares
   out->reward = out->cost = 0.0;
   out->terminated = out->truncated = 0;
   return SRL_OK;
