@@ -361,6 +361,7 @@ struct DescribeArgs {
 struct GridArgs {
   GridRequest request;
   GridStatusRequest status;
+  std::filesystem::path cancel_out;
   std::string status_format = "text";
 };
 
@@ -527,6 +528,8 @@ void AddExperimentCommands(CLI::App& app, GridArgs& g, LeaderboardArgs& l, TuneA
   status->add_option("--format", g.status_format, "text or json")->check(CLI::IsMember({"text", "json"}));
   status->add_option("--interval", g.status.interval_seconds, "seconds between looks while waiting (default 5)")
       ->check(CLI::Range(0.1, 3600.0));
+  CLI::App* cancel = grid->add_subcommand("cancel", "stop a grid submitted to Slurm: its runs stop resumably");
+  cancel->add_option("out", g.cancel_out, "the grid folder (the spec's \"out\")")->required();
 
   CLI::App* leaderboard =
       app.add_subcommand("leaderboard", "aggregate finished runs into leaderboard JSON or a markdown table");
@@ -551,6 +554,9 @@ int RunCommand(const CLI::App& app, const Arguments& a, const std::string& comma
     GridStatusRequest status = a.grid.status;
     status.json = a.grid.status_format == "json";
     return RunGridStatus(status);
+  }
+  if (app.got_subcommand("grid") && app.get_subcommand("grid")->got_subcommand("cancel")) {
+    return CancelSlurmGrid(a.grid.cancel_out);
   }
   if (app.got_subcommand("leaderboard")) {
     return Leaderboard(a.leaderboard.roots, a.leaderboard.out, a.leaderboard.format, a.leaderboard.options);
@@ -580,7 +586,9 @@ int RunCommand(const CLI::App& app, const Arguments& a, const std::string& comma
   }
   if (app.got_subcommand("grid")) {
     if (a.grid.request.spec.empty()) {  // a usage error, as a missing required argument is
-      std::fprintf(stderr, "error: grid needs a SPEC file (or: grid status OUT); see safe-rl-bench grid --help\n");
+      std::fprintf(stderr,
+                   "error: grid needs a SPEC file (or: grid status OUT, grid cancel OUT); see safe-rl-bench grid "
+                   "--help\n");
       return 2;
     }
     return RunGrid(a.grid.request, a.plugin_dirs, registry);

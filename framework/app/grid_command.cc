@@ -75,6 +75,9 @@ int RunGrid(const GridRequest& request, const std::vector<std::string>& plugin_d
 
   host::CreateFolder(out, "grid folder");
   const host::RunLock lock(host::RunPaths{out});  // one grid at a time writes grid-status.json
+  // a submission's tasks would train the same runs; its folder and lock file exist, so a
+  // refusal writes nothing
+  RefuseWhileQueued(out, "running it with the local backend");
   bool interrupted = false;
   const RunStatuses status = RunTrainingProcesses(
       runs, request.jobs, plugin_dirs, out / "logs",

@@ -26,7 +26,8 @@ struct GridRequest {
 
 // Returns the exit code: 0 when every run has finished (local) or the submission was made
 // (slurm), 1 when one failed or on a bad spec, 130 when interrupted (running children are
-// stopped resumably).
+// stopped resumably). Throws Error, before anything is written, for either backend while a
+// Slurm submission of the same grid folder still has tasks in the queue.
 int RunGrid(const GridRequest& request, const std::vector<std::string>& plugin_dirs,
             const host::PluginRegistry& registry);
 

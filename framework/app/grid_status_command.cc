@@ -13,6 +13,7 @@
 #include "framework/host/run_directory.h"
 #include "framework/host/run_files.h"
 #include "slurm_backend.h"
+#include "training_processes.h"
 
 namespace srl::app {
 namespace {
@@ -26,18 +27,6 @@ struct RunReport {
   std::string run, dir, state, message, scheduler;  // scheduler: the Slurm task's state, if queued
 };
 
-// Whether the local grid process still runs: it holds the grid folder's lock for its life.
-bool LocalGridAlive(const fs::path& out) {
-  std::error_code ec;
-  if (!fs::exists(out / ".lock", ec)) return false;
-  try {
-    const host::RunLock probe(host::RunPaths{out});
-    return false;
-  } catch (const Error&) {
-    return true;
-  }
-}
-
 // Where run `r` stands now: its files first, then who is meant to run it.
 RunReport Look(const host::RunStatus& r, const std::optional<std::string>& queued, bool grid_alive) {
   RunReport report{r.run, r.dir.string(), "", "", queued.value_or("")};
@@ -49,6 +38,9 @@ RunReport Look(const host::RunStatus& r, const std::optional<std::string>& queue
     report.state = *queued == "RUNNING" || *queued == "COMPLETING" ? "running" : "pending";
   } else if (r.state == host::RunState::kRunning && r.pid && grid_alive && ::kill(static_cast<pid_t>(*r.pid), 0) == 0) {
     report.state = "running";
+  } else if (HeldByAnotherProcess(r.dir)) {  // neither the grid nor Slurm runs it, yet a process writes it
+    report.state = "running elsewhere";
+    report.message = "another safe-rl-bench process holds its lock";
   } else if (const auto error = host::ReadRunError(paths.error())) {
     report.state = "failed";
     report.message = *error;
@@ -57,7 +49,10 @@ RunReport Look(const host::RunStatus& r, const std::optional<std::string>& queue
     report.message = r.message;
   } else if (fs::exists(paths.config(), ec)) {
     report.state = grid_alive ? "pending" : "stopped";
-    if (!grid_alive) report.message = "resumable: run the grid again or safe-rl-bench train --resume " + r.dir.string();
+    if (!grid_alive) {  // with why it stopped, where that was recorded (grid cancel)
+      const std::string why = r.state == host::RunState::kStopped && !r.message.empty() ? r.message + "; " : "";
+      report.message = why + "resumable: run the grid again or safe-rl-bench train --resume " + r.dir.string();
+    }
   } else {
     report.state = grid_alive ? "pending" : "not started";
   }
@@ -89,7 +84,8 @@ Report Build(const fs::path& out) {
   } else {
     report.backend = "local";
   }
-  const bool grid_alive = !submission && LocalGridAlive(out);
+  // the local grid process holds the grid folder's lock for its life
+  const bool grid_alive = !submission && HeldByAnotherProcess(out);
   for (const host::RunStatus& r : recorded) {
     const auto it = queued.find(r.run);
     RunReport run = Look(r, it == queued.end() ? std::nullopt : std::optional<std::string>(it->second), grid_alive);

@@ -2,10 +2,13 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
+#include <thread>
 
 #include "framework/host/checkpoint.h"
 #include "framework/host/error.h"
@@ -39,9 +42,19 @@ std::vector<std::string> TaskCommand(const GridRun& run, GridRunState state,
 }
 
 // The batch script of one submission: task i trains run `tasks[i]`, `train` while its
-// directory holds no run and `train --resume` once it does; a TERM (the time limit's
-// warning, preemption, scancel --batch --signal=TERM) stops the run resumably and requeues
-// the task. The trap is set before the run starts, so an early signal is not lost.
+// directory holds no run and `train --resume` once it does.
+//
+// Why a task must stop is told by the signal that reaches its batch shell. The time limit's
+// warning is USR1, sent to the batch shell alone (--signal=B:USR1@S): the script passes one
+// TERM to the training process, which finishes its iteration, checkpoints and exits, and
+// requeues the task, which resumes the run. A cancel (scancel, grid cancel) and a
+// preemption are TERM, which Slurm sends to every process of the task, the training process
+// included: that one signal stops the run resumably, and the script only waits for it and
+// ends without a requeue, so a cancel stays a cancel (a preempted task is requeued by Slurm
+// itself, with --requeue). Passing the TERM on as well would be a second signal, which ends
+// the training process at once. The training process gets its batch shell's pid in
+// kDieWithParentVariable, so a batch shell killed outright (scancel --batch --signal=KILL)
+// still stops it. The traps are set before the run starts, so an early signal is not lost.
 std::string BatchScript(const std::string& spec_path, const std::vector<const GridRun*>& tasks, const SlurmOptions& o,
                         const std::vector<std::string>& plugin_dirs, const fs::path& out) {
   std::ostringstream s;
@@ -54,7 +67,7 @@ std::string BatchScript(const std::string& spec_path, const std::vector<const Gr
     << "#SBATCH --output=" << (out / "logs" / "slurm-%A_%a.log").string() << "\n"
     << "#SBATCH --open-mode=append\n"
     << "#SBATCH --requeue\n"
-    << "#SBATCH --signal=B:TERM@" << o.signal_seconds << "\n";
+    << "#SBATCH --signal=B:USR1@" << o.signal_seconds << "\n";
   if (!o.partition.empty()) s << "#SBATCH --partition=" << o.partition << "\n";
   if (!o.time.empty()) s << "#SBATCH --time=" << o.time << "\n";
   s << "set -u\n"
@@ -76,16 +89,23 @@ std::string BatchScript(const std::string& spec_path, const std::vector<const Gr
     << "fi\n"
     << "rm -f \"$probe\"\n"
     << "child=\n"
-    << "stop() {\n"
+    << "# the time limit's warning (USR1, to this shell alone): stop the run, then requeue the task\n"
+    << "requeue() {\n"
     << "  if [ -n \"$child\" ]; then kill -TERM \"$child\" 2> /dev/null; wait \"$child\"; fi\n"
-    << "  scontrol requeue \"${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}\"\n"
+    << "  [ -f \"$dir/summary.json\" ] || scontrol requeue \"${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}\"\n"
     << "  exit 0\n"
     << "}\n"
-    << "trap stop TERM\n"
+    << "# a cancel or a preemption (TERM, which the training process got too): wait for it, no requeue\n"
+    << "stopped() {\n"
+    << "  if [ -n \"$child\" ]; then wait \"$child\"; fi\n"
+    << "  exit 143\n"
+    << "}\n"
+    << "trap requeue USR1\n"
+    << "trap stopped TERM\n"
     << "if [ -f \"$dir/config.json\" ]; then args=(" << ShellCommandLine(resume) << (resume.empty() ? "" : " ")
     << "train --resume \"$dir\"); else args=(\"${new[@]}\"); fi\n"
     << "echo \"task $SLURM_ARRAY_TASK_ID (restart ${SLURM_RESTART_COUNT:-0}) on $(hostname): $dir\"\n"
-    << "\"$bin\" \"${args[@]}\" &\n"
+    << kDieWithParentVariable << "=$$ \"$bin\" \"${args[@]}\" &\n"
     << "child=$!\n"
     << "wait \"$child\"\n";
   return s.str();
@@ -101,6 +121,11 @@ fs::path NewSubmissionFolder(const fs::path& out) {
       return dir;
     }
   }
+}
+
+// What a Slurm command that failed said: its error output, or its exit status.
+std::string Complaint(const ShellResult& r) {
+  return r.err.empty() ? "exit status " + std::to_string(r.status) : r.err.substr(0, r.err.find_last_not_of('\n') + 1);
 }
 
 void CheckWritable(const fs::path& out) {
@@ -140,9 +165,83 @@ std::optional<SlurmSubmission> ReadSlurmSubmission(const fs::path& out) {
   SlurmSubmission s;
   s.job_id = doc["job_id"].get<std::string>();
   s.script = doc.value("script", "");
+  s.spec = doc.value("spec", "");
   s.seconds = doc.value("sbatch_seconds", 0.0);
   for (const auto& t : doc["tasks"]) s.task_runs.push_back(t.value("run", ""));
   return s;
+}
+
+void RefuseWhileQueued(const fs::path& out, const std::string& before) {
+  const auto submission = ReadSlurmSubmission(out);
+  if (!submission) return;
+  const auto queued = QueuedTasks(submission->job_id);
+  if (!queued || queued->empty()) return;
+  const std::string grid = ShellQuoted(out.string());
+  throw Error("Slurm job " + submission->job_id + " of this grid still has " + std::to_string(queued->size()) +
+              " task(s) in the queue; wait for it (safe-rl-bench grid status " + grid +
+              " --wait) or cancel it (safe-rl-bench grid cancel " + grid + ") before " + before);
+}
+
+int CancelSlurmGrid(const fs::path& out) {
+  const auto submission = ReadSlurmSubmission(out);
+  if (!submission) {
+    throw Error("'" + out.string() + "' holds no Slurm submission (no slurm/submission.json); a local grid stops " +
+                "with Ctrl-C or SIGTERM to its process");
+  }
+  const std::string& job = submission->job_id;
+  if (FindOnPath("scancel").empty()) throw Error("grid cancel: no scancel on PATH (is this a Slurm submit host?)");
+  const auto queued = QueuedTasks(job);
+  if (!queued) throw Error("grid cancel: cannot ask squeue about Slurm job " + job);
+  if (queued->empty()) {
+    std::printf("grid cancel: Slurm job %s of %s has no task in the queue; nothing to cancel\n", job.c_str(),
+                out.string().c_str());
+    return 0;
+  }
+  const host::RunLock lock(host::RunPaths{out});  // no submission of this grid meanwhile
+  size_t running = 0;
+  for (const auto& [index, state] : *queued) running += state != "PENDING";
+  // Slurm's own cancel: pending tasks leave the queue; every process of a running task gets
+  // TERM (then KILL after the cluster's KillWait), which the batch script does not undo
+  const ShellResult r = RunCapturing({"scancel", job});
+  if (r.status != 0) throw Error("scancel " + job + " failed: " + Complaint(r));
+  std::printf(
+      "grid cancel: cancelled Slurm job %s: %zu running task(s) told to stop (SIGTERM: each run finishes its "
+      "iteration and checkpoints), %zu pending task(s) removed\n",
+      job.c_str(), running, queued->size() - running);
+  std::fflush(stdout);
+
+  // done once the tasks have left the queue and no training process holds its run's lock
+  std::vector<host::RunStatus> statuses = host::ReadGridStatus(host::GridStatusPath(out));
+  const std::set<std::string> cancelled(submission->task_runs.begin(), submission->task_runs.end());
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
+  const auto busy = [&] {
+    const auto left = QueuedTasks(job);
+    if (!left || !left->empty()) return true;
+    return std::any_of(statuses.begin(), statuses.end(), [&](const host::RunStatus& st) {
+      return cancelled.count(st.run) > 0 && HeldByAnotherProcess(st.dir);
+    });
+  };
+  while (busy()) {
+    if (std::chrono::steady_clock::now() > deadline) {
+      throw Error("grid cancel: Slurm job " + job + " was cancelled, but a task or a training process is still " +
+                  "stopping after 5 minutes; follow it with safe-rl-bench grid status " + ShellQuoted(out.string()));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  }
+
+  for (host::RunStatus& st : statuses) {
+    const host::RunPaths paths{st.dir};
+    std::error_code ec;
+    if (!cancelled.count(st.run) || fs::exists(paths.summary(), ec)) continue;
+    st.state = host::RunState::kStopped;
+    st.pid.reset();
+    st.message = "cancelled (grid cancel, Slurm job " + job + ")";
+    std::printf("  %-12s %s\n", fs::exists(paths.config(), ec) ? "stopped" : "not started", st.run.c_str());
+  }
+  host::WriteFileAtomically(host::GridStatusPath(out),
+                            host::GridStatusDocument(submission->spec, statuses).dump(2) + "\n");
+  std::printf("grid cancel: every task has left the queue; submit the grid again (or run it here) to continue\n");
+  return 0;
 }
 
 int SubmitGridToSlurm(const std::string& spec_path, const std::vector<GridRun>& runs,
@@ -153,14 +252,7 @@ int SubmitGridToSlurm(const std::string& spec_path, const std::vector<GridRun>& 
   }
   CheckWritable(out);
   const host::RunLock lock(host::RunPaths{out});  // one submission of this grid at a time
-  if (const auto previous = ReadSlurmSubmission(out)) {
-    const auto queued = QueuedTasks(previous->job_id);
-    if (queued && !queued->empty()) {
-      throw Error("Slurm job " + previous->job_id + " of this grid still has " + std::to_string(queued->size()) +
-                  " task(s) in the queue; wait for it (safe-rl-bench grid status " + out.string() +
-                  " --wait) or cancel it (scancel " + previous->job_id + ") before submitting again");
-    }
-  }
+  RefuseWhileQueued(out, "submitting again");
 
   std::vector<const GridRun*> tasks;
   std::vector<host::RunStatus> statuses;
@@ -196,9 +288,7 @@ int SubmitGridToSlurm(const std::string& spec_path, const std::vector<GridRun>& 
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const std::string job_id = r.out.substr(0, r.out.find_first_of(";\n"));
   if (r.status != 0 || job_id.empty()) {
-    throw Error("sbatch refused the grid (" + ShellCommandLine(command) + "): " +
-                (r.err.empty() ? "exit status " + std::to_string(r.status)
-                               : r.err.substr(0, r.err.find_last_not_of('\n') + 1)));
+    throw Error("sbatch refused the grid (" + ShellCommandLine(command) + "): " + Complaint(r));
   }
 
   ordered_json task_list = ordered_json::array();
@@ -213,8 +303,9 @@ int SubmitGridToSlurm(const std::string& spec_path, const std::vector<GridRun>& 
   host::WriteFileAtomically(host::GridStatusPath(out), host::GridStatusDocument(spec_path, statuses).dump(2) + "\n");
   std::printf(
       "grid: submitted Slurm job %s: %zu of %zu runs as an array (sbatch took %.2f s); script %s\n"
-      "follow it with: safe-rl-bench grid status %s\n",
-      job_id.c_str(), tasks.size(), runs.size(), seconds, script.string().c_str(), ShellQuoted(out.string()).c_str());
+      "follow it with: safe-rl-bench grid status %s; stop it with: safe-rl-bench grid cancel %s\n",
+      job_id.c_str(), tasks.size(), runs.size(), seconds, script.string().c_str(), ShellQuoted(out.string()).c_str(),
+      ShellQuoted(out.string()).c_str());
   return 0;
 }
 

@@ -83,6 +83,18 @@ std::string QuotedCommand(const std::vector<std::string>& argv) {
   return "safe-rl-bench " + ShellCommandLine(std::vector<std::string>(argv.begin() + 1, argv.end()));
 }
 
+bool HeldByAnotherProcess(const std::filesystem::path& dir) {
+  const host::RunPaths paths{dir};
+  std::error_code ec;
+  if (!std::filesystem::exists(paths.lock(), ec)) return false;
+  try {
+    const host::RunLock probe(paths);
+    return false;
+  } catch (const Error&) {
+    return true;
+  }
+}
+
 namespace {
 
 std::atomic<bool> g_grid_interrupted{false};
@@ -110,16 +122,6 @@ struct Child {
   size_t index;
   std::chrono::steady_clock::time_point start;
 };
-
-// Whether another process holds the run directory's lock: it is being trained elsewhere.
-bool HeldElsewhere(const GridRun& run) {
-  try {
-    const host::RunLock probe(host::RunPaths{run.dir});
-    return false;
-  } catch (const Error&) {
-    return true;
-  }
-}
 
 pid_t Spawn(const std::vector<std::string>& argv, const std::filesystem::path& log) {
   posix_spawn_file_actions_t actions;
@@ -218,7 +220,7 @@ class TrainingBatch {
       } else if (states_[i] == GridRunState::kBlocked) {
         Record(i, host::RunState::kFailed);
         status_[i].message = experiment::BlockedReason(runs_[i]);
-      } else if (states_[i] == GridRunState::kResume && HeldElsewhere(runs_[i])) {
+      } else if (states_[i] == GridRunState::kResume && HeldByAnotherProcess(runs_[i].dir)) {
         Record(i, host::RunState::kRunningElsewhere);
         status_[i].message = "another safe-rl-bench process holds its lock";
       } else {

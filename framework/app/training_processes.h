@@ -26,9 +26,14 @@ void CheckRuns(const std::vector<experiment::GridRun>& runs, const host::PluginR
 // `argv` as a shell-quoted `safe-rl-bench ...` line, for dry runs.
 std::string QuotedCommand(const std::vector<std::string>& argv);
 
-// The environment variable a training process gets with its grid's pid: `train` then asks
-// the kernel for SIGTERM when that process dies (PR_SET_PDEATHSIG), so a grid killed even
-// by SIGKILL leaves no training process behind; each stops resumably.
+// Whether another process holds the lock (flock) of run or grid folder `dir`: it is being
+// written. False when `dir` has no lock file (nothing is created to find out).
+bool HeldByAnotherProcess(const std::filesystem::path& dir);
+
+// The environment variable a training process gets with its grid's pid (or its Slurm batch
+// shell's): `train` then asks the kernel for SIGTERM when that process dies
+// (PR_SET_PDEATHSIG), so a grid or batch shell killed even by SIGKILL leaves no training
+// process behind; each stops resumably.
 inline constexpr const char* kDieWithParentVariable = "SRL_DIE_WITH_PARENT";
 
 // Arranges SIGTERM for this process when the process named by kDieWithParentVariable dies

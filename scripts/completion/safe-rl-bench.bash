@@ -19,6 +19,11 @@ _safe_rl_bench() {
       train | list | describe | check | eval | render | export | grid | leaderboard | tune) command=$word; break ;;
     esac
   done
+  if [[ "$command" == grid ]]; then  # its subcommands: grid status OUT, grid cancel OUT
+    for word in "${COMP_WORDS[@]:2:COMP_CWORD-2}"; do
+      [[ "$word" == status || "$word" == cancel ]] && command="grid $word"
+    done
+  fi
   case "$prev" in
     --algo) COMPREPLY=($(compgen -W "$(_safe_rl_bench_components algorithm)" -- "$cur")); return ;;
     --env) COMPREPLY=($(compgen -W "$(_safe_rl_bench_components environment)" -- "$cur")); return ;;
@@ -35,7 +40,9 @@ _safe_rl_bench() {
     train) options="--algo --env --seed --iterations --trace-iterations --set --config --out --resume --stop-after --help" ;;
     describe)
       options="--json --help host $(_safe_rl_bench_components algorithm) $(_safe_rl_bench_components environment)" ;;
-    grid) options="status --jobs --dry-run --format --backend --partition --time --cpus-per-run --max-concurrent --signal-seconds --sbatch-arg --help" ;;
+    grid) options="status cancel --jobs --dry-run --format --backend --partition --time --cpus-per-run --max-concurrent --signal-seconds --sbatch-arg --help" ;;
+    "grid status") options="--wait --format --interval --help" ;;
+    "grid cancel") options="--help" ;;
     leaderboard) options="-o --output --format --reference --window --help" ;;
     tune) options="--jobs --help" ;;
     list) options="--help" ;;
@@ -47,7 +54,7 @@ _safe_rl_bench() {
   COMPREPLY=($(compgen -W "$options" -- "$cur"))
   if [[ ${#COMPREPLY[@]} -eq 0 && "$command" =~ ^(grid|tune|leaderboard|check)$ ]]; then
     COMPREPLY=($(compgen -f -- "$cur"))
-  elif [[ ${#COMPREPLY[@]} -eq 0 && "$command" =~ ^(eval|export|render)$ ]]; then
+  elif [[ ${#COMPREPLY[@]} -eq 0 && "$command" =~ ^(eval|export|render|grid\ status|grid\ cancel)$ ]]; then
     COMPREPLY=($(compgen -d -- "$cur"))
   fi
 }
