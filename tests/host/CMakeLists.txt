@@ -25,7 +25,7 @@ srl_add_test(grid_spec_test SOURCES grid_spec_test.cc cli_runner.cc LIBRARIES sr
 target_compile_definitions(grid_spec_test PRIVATE SRL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 srl_add_test(grid_cli_test SOURCES grid_cli_test.cc cli_runner.cc LIBRARIES nlohmann_json::nlohmann_json)
-add_dependencies(grid_cli_test safe-rl-bench srl_classic srl_ppo srl_focops test_bad_env)
+add_dependencies(grid_cli_test safe-rl-bench srl_classic srl_ppo srl_focops test_bad_env test_faulty_env)
 
 srl_add_test(leaderboard_test SOURCES leaderboard_test.cc LIBRARIES srl_experiment)
 target_compile_definitions(leaderboard_test PRIVATE SRL_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")

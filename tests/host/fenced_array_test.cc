@@ -47,14 +47,17 @@ TEST(FencedArray, AnEmptyArrayStillHasItsGuards) {
 
 TEST(FencedArrayDeathTest, AFarWriteAndAReadPastAReadFenceMeetTheInaccessiblePage) {
   GTEST_FLAG_SET(death_test_style, "threadsafe");
+  // the default action, not a sanitizer's report, ends the child
   EXPECT_EXIT(
       {
+        std::signal(SIGSEGV, SIG_DFL);
         FencedArray a(6, FencedArray::Fence::kWrites);
         a.data()[6 + FencedArray::kGuardWords] = 1.0;
       },
       ::testing::KilledBySignal(SIGSEGV), "");
   EXPECT_EXIT(
       {
+        std::signal(SIGSEGV, SIG_DFL);
         FencedArray a(3, FencedArray::Fence::kReads);
         volatile double x = a.data()[3];
         (void)x;

@@ -192,6 +192,24 @@ TEST(GridCli, AFailingRunIsRecordedWhileTheOthersFinish) {
   EXPECT_NE(ReadText(out / "logs/broken+ppo+seed-0.log").find("non-finite observation"), std::string::npos);
 }
 
+// a run whose plugin crashes the process fails with the crash named, not an exit code alone
+TEST(GridCli, ARunKilledByAPluginCrashIsRecordedWithThePluginCall) {
+  TempDir dir;
+  const json crashing = {
+      {"name", "faulty_env"}, {"label", "crashing"}, {"set", {{"env.fault", "null_step"}, {"env.after", 5}}}};
+  const std::string spec = WriteSpec(dir, Spec(dir, {{"envs", {crashing}}, {"algos", {"ppo"}}}));
+  const CliResult r =
+      RunCli("--plugin-dir '" + std::string(SRL_TEST_FAULTY_PLUGIN_DIR) + "' grid '" + spec + "' --jobs 2");
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  for (const auto& [name, status] : StatusByRun(dir / "grid")) {
+    EXPECT_EQ(status["state"], "failed") << name;
+    EXPECT_EQ(status["exit_code"], 128 + 11) << name;
+    EXPECT_NE(status.value("message", "").find("environment 'faulty_env' step() crashed with SIGSEGV"),
+              std::string::npos)
+        << status.dump();
+  }
+}
+
 // grid status reads a finished local grid back from its run directories: the failed runs
 // with their messages; --wait reports failure when not every run finished.
 TEST(GridCli, StatusReportsEveryRunWithItsState) {

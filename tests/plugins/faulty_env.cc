@@ -39,7 +39,7 @@ class FaultyEnv : public srl::sdk::Environment {
       }
       if (fault_ == "long_obs") obs_written = kObs + 2;
       if (fault_ == "short_obs") obs_written = kObs - 2;
-      if (fault_ == "far_obs") obs.data()[kObs + 100000] = 1.0;
+      if (fault_ == "far_obs") obs.data()[kObs + 200] = 1.0;  // past the canary words, into the next page
       if (fault_ == "long_metrics") metrics_written = kMetrics + 1;
     }
     Fill(obs.data(), obs_written);
