@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <climits>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
@@ -338,6 +339,20 @@ void RefuseEmptyValues(CLI::App& command) {
   }
 }
 
+// Why an argument is refused before parsing: one that no path, name or number can be as long
+// as (PATH_MAX bytes: the system refuses a path that long), which a message quoting it whole
+// would bury; "" when none is. A --set value is JSON, checked and quoted by its own rules.
+std::string OverlongArgument(const std::vector<std::string>& args) {
+  for (size_t i = 0; i < args.size(); ++i) {
+    const bool setting = args[i].rfind("--set=", 0) == 0 || (i > 0 && args[i - 1] == "--set");
+    if (!setting && args[i].size() >= PATH_MAX) {
+      return "argument " + std::to_string(i + 1) + " '" + host::Abbreviated(args[i]) +
+             "' is longer than any path or name can be (" + std::to_string(PATH_MAX) + " bytes)";
+    }
+  }
+  return "";
+}
+
 // `safe-rl-bench --algo A --env E ...` is short for `safe-rl-bench train ...`.
 std::vector<std::string> WithImplicitTrain(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
@@ -619,6 +634,11 @@ int RunCli(int argc, char** argv) {
   AddPolicyCommands(app, a.eval, a.export_, a.render);
   AddExperimentCommands(app, a.grid, a.leaderboard, a.tune);
 
+  if (const std::string overlong = OverlongArgument(std::vector<std::string>(argv + 1, argv + argc));
+      !overlong.empty()) {
+    std::fprintf(stderr, "error: %s\n", overlong.c_str());
+    return 2;
+  }
   std::vector<std::string> args = WithImplicitTrain(argc, argv);
   const std::string word = FirstWord(args);
   if (!word.empty() && !IsCommand(word)) {
