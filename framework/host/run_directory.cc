@@ -32,6 +32,12 @@ std::filesystem::path Resolved(const std::filesystem::path& path) {
   return ec ? absolute.lexically_normal() : resolved;
 }
 
+// `root` without trailing separators: "runs/a/" names the folder "runs/a".
+std::filesystem::path WithoutTrailingSeparators(std::filesystem::path root) {
+  while (!root.has_filename() && root.has_relative_path()) root = root.parent_path();
+  return root;
+}
+
 }  // namespace
 
 std::filesystem::path RunPaths::trace(int64_t iteration) const {
@@ -78,6 +84,10 @@ void CheckCreatable(const std::filesystem::path& root) {
     }
     throw Error("output directory '" + root.string() + "' already exists; pass --resume " + root.string() +
                 " to continue it, or choose another --out");
+  }
+  if (const std::filesystem::path name = WithoutTrailingSeparators(root).filename(); name == "." || name == "..") {
+    throw Error("cannot create output directory '" + root.string() + "': a path ending in '" + name.string() +
+                "' names no new folder");
   }
   // the nearest existing ancestor must be a writable directory
   std::filesystem::path ancestor = std::filesystem::absolute(root, ec).parent_path();
@@ -149,7 +159,7 @@ void CreateFolder(const std::filesystem::path& dir, const std::string& what) {
 StagedRunDirectory::StagedRunDirectory(const RunPaths& final_paths) : final_(final_paths) {
   CheckCreatable(final_.root);
   std::error_code ec;
-  const std::filesystem::path absolute = std::filesystem::absolute(final_.root, ec);
+  const std::filesystem::path absolute = std::filesystem::absolute(WithoutTrailingSeparators(final_.root), ec);
   const std::filesystem::path parent = absolute.parent_path();
   std::filesystem::create_directories(parent, ec);
   if (ec) throw Error("cannot create output directory '" + final_.root.string() + "': " + ec.message());
