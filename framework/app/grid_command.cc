@@ -87,9 +87,13 @@ int RunGrid(const GridRequest& request, const std::vector<std::string>& plugin_d
       interrupted);
   if (interrupted) return 130;
   size_t failed = 0;
-  for (const host::RunStatus& s : status) failed += s.state != host::RunState::kFinished;
+  std::string first;  // the first failure's message, so that a one-run grid says why at once
+  for (const host::RunStatus& s : status) {
+    if (s.state == host::RunState::kFinished) continue;
+    if (++failed == 1 && !s.message.empty()) first = " (" + s.run + ": " + s.message + ")";
+  }
   if (failed > 0) {
-    std::fprintf(stderr, "error: %zu of %zu runs did not finish; see %s\n", failed, runs.size(),
+    std::fprintf(stderr, "error: %zu of %zu runs did not finish%s; see %s\n", failed, runs.size(), first.c_str(),
                  (host::GridStatusPath(out)).string().c_str());
     return 1;
   }
