@@ -206,8 +206,8 @@ TEST(Cli, OutputDirectoryThatExistsIsRefused) {
       {"empty", "already exists and holds no run; choose another --out"},
       {"file", "'" + (dir / "file") + "': a file of that name exists"},
       {"loop", "'" + (dir / "loop") + "': it is a symbolic link that loops"},
-      {"dangling", "'" + (dir / "dangling") + "': it is a symbolic link to '" + (dir / "nowhere") +
-                       "', which does not exist"}};
+      {"dangling",
+       "'" + (dir / "dangling") + "': it is a symbolic link to '" + (dir / "nowhere") + "', which does not exist"}};
   for (const auto& [name, part] : cases) {
     const CliResult r = RunCli(train + (dir / name) + "'");
     EXPECT_EQ(r.code, 1) << name;
