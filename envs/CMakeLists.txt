@@ -1,2 +1,3 @@
 add_subdirectory(classic)
 add_subdirectory(mujoco)
+add_subdirectory(navigation)

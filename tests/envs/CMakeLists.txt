@@ -19,3 +19,6 @@ srl_add_test(mujoco_env_test
 srl_add_test(mujoco_render_test SOURCES mujoco_render_test.cc LIBRARIES srl_mujoco_envs srl_host)
 target_compile_definitions(mujoco_render_test PRIVATE
   SRL_RENDER_REFERENCE_FRAME="${CMAKE_CURRENT_SOURCE_DIR}/data/hopper_reset7_64x48.ppm")
+
+# The navigation tasks' core (envs/navigation): level tables, layout sampling, pseudo-lidar.
+srl_add_test(navigation_core_test SOURCES navigation_core_test.cc LIBRARIES srl_navigation_core)
