@@ -10,7 +10,7 @@
 #include <string>
 #include <system_error>
 
-#include "framework/host/plugin_registry.h"
+#include "bundled_plugins.h"
 #include "framework/host/run_setup.h"
 #include "framework/host/trainer.h"
 
@@ -18,15 +18,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-const srl::host::PluginRegistry& Registry() {
-  static const srl::host::PluginRegistry* registry = [] {
-    auto* r = new srl::host::PluginRegistry;
-    r->LoadDirectories({fs::path(SRL_BENCH_PLUGIN_DIR)});
-    return r;
-  }();
-  return *registry;
-}
 
 // A fresh directory under the system temp folder, removed on destruction.
 class TempDir {
@@ -54,7 +45,8 @@ void BM_Iteration(benchmark::State& state, const std::string& algo, const std::s
   int64_t steps_per_iteration = 0;
   try {
     // iterations large so the linear learning-rate decay is negligible
-    const srl::host::RunSetup setup = srl::host::ResolveRunSetup(Registry(), algo, env, json{{"iterations", 1000000}});
+    const srl::host::RunSetup setup =
+        srl::host::ResolveRunSetup(srl::bench::BundledPlugins(), algo, env, json{{"iterations", 1000000}});
     steps_per_iteration = setup.host.at("steps_per_iteration").get<int64_t>();
     srl::host::RunPaths paths;
     paths.root = dir.path() / "run";
