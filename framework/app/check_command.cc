@@ -21,6 +21,7 @@
 #include "framework/host/network_precision.h"
 #include "framework/host/plugin_registry.h"
 #include "framework/host/policy_server.h"
+#include "standard_output.h"
 
 namespace srl::app {
 namespace {
@@ -74,7 +75,7 @@ class Report {
   void Print(const std::string& what, const std::string& problem) {
     std::printf("%s  %s%s%s\n", problem.empty() ? "PASS" : "FAIL", what.c_str(), problem.empty() ? "" : ": ",
                 problem.c_str());
-    std::fflush(stdout);
+    FlushOutput(stdout);  // before the next check's child copies the buffer
     failures_ += !problem.empty();
   }
 

@@ -23,6 +23,7 @@
 #include "framework/host/config_schema.h"
 #include "framework/host/env_instance.h"
 #include "framework/host/error.h"
+#include "framework/host/fatal_signal.h"
 #include "framework/host/host_config.h"
 #include "framework/host/json_file.h"
 #include "framework/host/machine.h"
@@ -180,6 +181,10 @@ int Train(const TrainArgs& a, const std::vector<std::string>& plugin_dirs, const
     trainer->Start();
   }
   std::fprintf(stderr, "run directory: %s\n", paths.root.string().c_str());
+  std::string resume = "safe-rl-bench train --resume '" + paths.root.string() + "'";
+  for (const std::string& dir : plugin_dirs) resume += " --plugin-dir '" + dir + "'";
+  // a plugin that crashes the process still leaves error.json saying where
+  host::ReportFatalSignalsToRunFile(paths.error(), "; the run is resumable from its last checkpoint: " + resume);
 
   // SA_RESTART: a signal that comes while the progress is written to a pipe must not fail the write
   const ScopedStopSignals stop_signals(OnSignal, SA_RESTART);
@@ -195,9 +200,7 @@ int Train(const TrainArgs& a, const std::vector<std::string>& plugin_dirs, const
     throw;
   }
   if (outcome == host::Trainer::Outcome::kStopped) {
-    std::string hint = "safe-rl-bench train --resume '" + paths.root.string() + "'";
-    for (const std::string& dir : plugin_dirs) hint += " --plugin-dir '" + dir + "'";
-    std::fprintf(stderr, "stopped; continue with: %s\n", hint.c_str());
+    std::fprintf(stderr, "stopped; continue with: %s\n", resume.c_str());
     // the shell convention: 128 + the signal's number
     return g_interrupted.load() ? 128 + g_signal.load() : 0;
   }
@@ -236,7 +239,9 @@ int List(const host::PluginRegistry& registry) {
     for (uint32_t i = 0; i < p.info->num_components; ++i) {
       const srl_component& c = p.info->components[i];
       const std::string shared =
-          p.shared[i] ? "  [also in another plugin: name it " + std::string(p.info->name) + ":" + c.name + "]" : "";
+          !p.rivals.empty() ? "  [not used: another library claims the plugin name '" + std::string(p.info->name) + "']"
+          : p.shared[i]     ? "  [also in another plugin: name it " + std::string(p.info->name) + ":" + c.name + "]"
+                            : "";
       std::printf("    %-16s %s%s\n", c.name, c.description ? c.description : "", shared.c_str());
     }
   }
@@ -590,6 +595,9 @@ int RunCommand(const CLI::App& app, const Arguments& a, const std::string& comma
   registry.LoadDirectories(
       host::PluginRegistry::SearchPath(std::vector<std::filesystem::path>(a.plugin_dirs.begin(), a.plugin_dirs.end())));
   if (app.got_subcommand("list")) return List(registry);
+  // a library that crashed while loading is worth a word wherever it happens (list says
+  // every refusal)
+  for (const std::string& fault : registry.load_faults()) std::fprintf(stderr, "warning: %s\n", fault.c_str());
   if (app.got_subcommand("describe")) return Describe(a.describe.name, a.describe.json, registry);
   if (app.got_subcommand("train")) return Train(a.train, a.plugin_dirs, registry);
   if (app.got_subcommand("eval")) return RunEval(MakeEvalRequest(a.eval, command_line), registry);

@@ -1,8 +1,10 @@
 #include "json_file.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstring>
-#include <fstream>
 #include <set>
 #include <vector>
 
@@ -118,12 +120,32 @@ nlohmann::json ReadJsonFileStrictly(const std::filesystem::path& path, const std
   const std::string what = kind + " '" + path.string() + "'";
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw Error("cannot read " + what + ": it is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error("cannot read " + what + ": " + std::strerror(errno));
+  // opened without blocking, so that a FIFO nobody writes to reads as empty instead of
+  // hanging; then read blocking, so that a pipe being written (--config <(...)) is read whole
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) throw Error("cannot read " + what + ": " + std::strerror(errno));
+  const int flags = ::fcntl(fd, F_GETFL);
+  if (flags < 0 || ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK) != 0) {
+    const int e = errno;
+    ::close(fd);
+    throw Error("cannot read " + what + ": " + std::strerror(e));
+  }
   // read at most one byte past the cap, so that /dev/zero or a huge file is refused early
   std::string text(kMaxJsonFileBytes + 1, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  text.resize(static_cast<size_t>(in.gcount()));
+  size_t size = 0;
+  while (size < text.size()) {
+    const ssize_t n = ::read(fd, text.data() + size, text.size() - size);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int e = errno;
+      ::close(fd);
+      throw Error("cannot read " + what + ": " + std::strerror(e));
+    }
+    if (n == 0) break;
+    size += static_cast<size_t>(n);
+  }
+  ::close(fd);
+  text.resize(size);
   if (text.size() > kMaxJsonFileBytes) {
     throw Error(what + " is larger than " + std::to_string(kMaxJsonFileBytes >> 20) +
                 " MiB; it is not a settings file");

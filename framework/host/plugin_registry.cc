@@ -122,7 +122,12 @@ const LoadedPlugin& PluginRegistry::Load(const std::filesystem::path& path) {
                 "': " + (std::filesystem::exists(path, exists_error) ? "it is not a regular file" : "no such file"));
   }
   const std::filesystem::path absolute = std::filesystem::absolute(path);
-  ProbeLibraryLoad(absolute, SRL_ENTRY_SYMBOL);
+  try {
+    ProbeLibraryLoad(absolute, SRL_ENTRY_SYMBOL);
+  } catch (const Error& e) {
+    load_faults_.push_back(e.what());
+    throw;
+  }
   auto library = std::make_unique<boost::dll::shared_library>();
   boost::dll::fs::error_code ec;
   // every symbol bound now: a plugin with an unresolved one is refused here, with the

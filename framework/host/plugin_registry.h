@@ -59,6 +59,8 @@ class PluginRegistry {
   const std::vector<LoadedPlugin>& plugins() const { return plugins_; }
   // "path: message" for each library in the searched folders that was refused.
   const std::vector<std::string>& problems() const { return problems_; }
+  // Those of problems() whose library crashed, exited or hung while loading.
+  const std::vector<std::string>& load_faults() const { return load_faults_; }
 
   // The default search path: `extra` (from --plugin-dir), then SRL_PLUGIN_PATH
   // (colon-separated), then the installed plugins beside the running binary
@@ -72,6 +74,7 @@ class PluginRegistry {
 
   std::vector<LoadedPlugin> plugins_;
   std::vector<std::string> problems_;
+  std::vector<std::string> load_faults_;
 };
 
 // Checks a descriptor for compatibility with this host; throws Error on refusal.

@@ -89,6 +89,7 @@ void MakeHostileFixtures(const fs::path& tmp) {
   fs::create_symlink("/dev/zero", tmp / "c_zero/checkpoint/state.bin");
   fs::remove(tmp / "c_cfgfifo/config.json");
   ASSERT_EQ(::mkfifo((tmp / "c_cfgfifo/config.json").c_str(), 0644), 0);
+  ASSERT_EQ(::mkfifo((tmp / "fifo.json").c_str(), 0644), 0);  // a settings file nobody writes to
   Write(tmp / "c_magic/checkpoint/state.bin", "SRLCKPT\x01" + std::string(24, 'a'));
   // the length field after the magic, far beyond the file
   std::string state = ReadText(tmp / "stopped/checkpoint/state.bin");

@@ -120,6 +120,8 @@ TEST(PluginFault, ALibraryThatAbortsWhileLoadingIsLeftOutByName) {
   TempDir tmp;
   const CliResult train = RunCli(kTrain + " --out '" + tmp / "run" + "'");
   EXPECT_EQ(train.code, 0) << train.err;
+  EXPECT_NE(train.err.find("warning: plugin '"), std::string::npos) << train.err;
+  EXPECT_NE(train.err.find("aborting_load.so' crashed with SIGABRT"), std::string::npos) << train.err;
 }
 
 TEST(PluginFault, ALibraryNamedLikeABundledPluginIsRefusedNotChosen) {
