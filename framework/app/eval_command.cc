@@ -35,13 +35,30 @@ ordered_json FiguresJson(const Figures& f) {
   return {{"mean", f.mean}, {"std", f.std}, {"ci95", {f.interval[0], f.interval[1]}}};
 }
 
+// Each metric's episode sums, summarized, by metric name.
+std::vector<std::pair<std::string, Figures>> MetricSums(const std::vector<std::string>& names,
+                                                        const std::vector<host::EvalEpisode>& episodes) {
+  std::vector<std::pair<std::string, Figures>> sums;
+  for (size_t m = 0; m < names.size(); ++m) {
+    std::vector<double> x;
+    for (const host::EvalEpisode& e : episodes) x.push_back(e.metric_sums[m]);
+    sums.emplace_back(names[m], Summarize(x));
+  }
+  return sums;
+}
+
 void PrintTable(const EvalRequest& r, const host::TrainedRun& run, const std::vector<host::EvalEpisode>& episodes,
-                const std::vector<std::pair<std::string, Figures>>& rows, double limit) {
+                const std::vector<std::pair<std::string, Figures>>& rows,
+                const std::vector<std::pair<std::string, Figures>>& metric_sums, double limit) {
   std::printf("eval of %s (%s, iteration %lld), mode %s, %zu episodes\n", r.run.c_str(), run.checkpoint_label.c_str(),
               static_cast<long long>(run.trainer->iteration()), r.mode.c_str(), episodes.size());
   std::printf("  %-12s %12s %10s   %s\n", "", "mean", "std", "95% interval of the mean");
   for (const auto& [label, f] : rows) {
     std::printf("  %-12s %12.3f %10.3f   [%.3f, %.3f]\n", label.c_str(), f.mean, f.std, f.interval[0], f.interval[1]);
+  }
+  if (!metric_sums.empty()) std::printf("  per episode, the sum of each metric of the environment:\n");
+  for (const auto& [name, f] : metric_sums) {
+    std::printf("  %-12s %12.3f %10.3f   [%.3f, %.3f]\n", name.c_str(), f.mean, f.std, f.interval[0], f.interval[1]);
   }
   int64_t terminated = 0;
   for (const host::EvalEpisode& e : episodes) terminated += e.terminated ? 1 : 0;
@@ -75,18 +92,23 @@ int RunEval(const EvalRequest& r, const host::PluginRegistry& registry) {
   const std::vector<uint64_t> seeds = host::EpisodeSeeds(seed, "evaluation", 0, r.episodes);
   const std::vector<host::EvalEpisode> episodes = host::RunEpisodes(env, actor, seeds, config.cost_gamma);
 
+  const std::vector<std::string> metric_names = env.metric_names();
   std::vector<double> rets, costs, cost_sums, lengths;
   ordered_json list = ordered_json::array();
   for (const host::EvalEpisode& e : episodes) {
     rets.push_back(e.ret), costs.push_back(e.cost_return), cost_sums.push_back(e.cost_sum);
     lengths.push_back(static_cast<double>(e.length));
+    ordered_json sums = ordered_json::object();
+    for (size_t m = 0; m < metric_names.size(); ++m) sums[metric_names[m]] = e.metric_sums[m];
     list.push_back({{"seed", e.seed},
                     {"return", e.ret},
                     {"cost_return", e.cost_return},
                     {"cost_sum", e.cost_sum},
                     {"length", e.length},
-                    {"end", e.terminated ? "terminated" : "time_limit"}});
+                    {"end", e.terminated ? "terminated" : "time_limit"},
+                    {"metric_sums", sums}});
   }
+  const std::vector<std::pair<std::string, Figures>> metric_sums = MetricSums(metric_names, episodes);
   const std::vector<std::pair<std::string, Figures>> rows = {{"return", Summarize(rets)},
                                                              {"cost (J_C)", Summarize(costs)},
                                                              {"cost sum", Summarize(cost_sums)},
@@ -111,6 +133,8 @@ int RunEval(const EvalRequest& r, const host::PluginRegistry& registry) {
   doc["cost_sum"] = FiguresJson(rows[2].second);
   doc["length"] = FiguresJson(rows[3].second);
   doc["within_limit"] = rows[1].second.mean <= config.cost_limit;
+  doc["metric_sums"] = ordered_json::object();
+  for (const auto& [name, f] : metric_sums) doc["metric_sums"][name] = FiguresJson(f);
   doc["bootstrap"] = {{"resamples", kResamples}, {"level", 0.95}, {"seed", 0}};
   doc["episodes"] = list;
 
@@ -118,7 +142,7 @@ int RunEval(const EvalRequest& r, const host::PluginRegistry& registry) {
   const std::filesystem::path file = dir / ((r.name.empty() ? run.checkpoint_label + "-" + r.mode : r.name) + ".json");
   host::CreateFolder(dir, "eval folder");
   host::WriteFileAtomically(file, doc.dump(2) + "\n");
-  PrintTable(r, run, episodes, rows, config.cost_limit);
+  PrintTable(r, run, episodes, rows, metric_sums, config.cost_limit);
   std::printf("wrote %s\n", file.string().c_str());
   return 0;
 }

@@ -37,6 +37,7 @@ std::vector<EvalEpisode> RunEpisodes(EnvInstance& env, const Actor& actor, std::
   for (uint64_t seed : seeds) {
     EvalEpisode e;
     e.seed = seed;
+    e.metric_sums.assign(static_cast<size_t>(spec.num_metrics), 0.0);
     env.Reset(seed, obs);
     if (observer) observer(episodes.size(), 0, nullptr);
     double discount = 1.0;
@@ -51,6 +52,7 @@ std::vector<EvalEpisode> RunEpisodes(EnvInstance& env, const Actor& actor, std::
       e.ret += r.reward;
       e.cost_sum += r.cost;
       e.cost_return += discount * r.cost;
+      for (int m = 0; m < spec.num_metrics; ++m) e.metric_sums[m] += metrics[m];
       discount *= cost_gamma;
       ++e.length;
       if (observer) observer(episodes.size(), e.length, &r);

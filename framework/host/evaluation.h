@@ -28,6 +28,9 @@ struct EvalEpisode {
   double cost_return = 0.0;  // sum_t cost_gamma^t c_t, what the run's limit bounds
   int64_t length = 0;
   bool terminated = false;  // the MDP ended; otherwise the time limit cut it
+  // per metric of the spec, its sum over the episode's steps (a navigation task's
+  // goal_met sums to the goals reached, a cost_hazards to the steps spent in hazards)
+  std::vector<double> metric_sums;
 };
 
 // Chooses the action (the spec's action_dim values, within its bounds) for a raw observation.

@@ -42,7 +42,7 @@ add_dependencies(bad_input_test safe-rl-bench srl_classic srl_ppo srl_focops srl
   srl_trpo_lagrangian srl_pcpo srl_mujoco test_bad_env test_bad_spec test_wrong_major)
 
 srl_add_test(check_test SOURCES check_test.cc cli_runner.cc)
-add_dependencies(check_test srl_classic srl_mujoco srl_focops srl_cpo srl_pcpo srl_ppo srl_ppo_lagrangian
+add_dependencies(check_test srl_classic srl_mujoco srl_navigation srl_focops srl_cpo srl_pcpo srl_ppo srl_ppo_lagrangian
   srl_trpo_lagrangian test_unseeded_env test_forgetful_algo test_older_minor test_wrong_major test_bad_env)
 
 srl_add_test(exported_policy_test SOURCES exported_policy_test.cc LIBRARIES srl_host)
@@ -53,7 +53,7 @@ target_include_directories(srl_run_policy PRIVATE ${PROJECT_SOURCE_DIR}/framewor
 srl_add_test(eval_cli_test SOURCES eval_cli_test.cc cli_runner.cc LIBRARIES srl_host)
 target_compile_definitions(eval_cli_test PRIVATE SRL_RUN_POLICY_PATH="$<TARGET_FILE:srl_run_policy>"
   SRL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(eval_cli_test safe-rl-bench srl_classic srl_ppo srl_mujoco srl_run_policy)
+add_dependencies(eval_cli_test safe-rl-bench srl_classic srl_ppo srl_mujoco srl_run_policy test_faulty_env)
 
 srl_add_test(plugin_fault_test SOURCES plugin_fault_test.cc cli_runner.cc LIBRARIES nlohmann_json::nlohmann_json)
 add_dependencies(plugin_fault_test safe-rl-bench srl_classic srl_ppo test_faulty_env test_faulty_algo test_aborting_load

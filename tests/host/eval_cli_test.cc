@@ -106,6 +106,26 @@ TEST(Evaluation, EvalRunsFullEpisodesReproducibly) {
   for (const json& ep : s["episodes"]) EXPECT_LE(ep["length"].get<int>(), 20);
 }
 
+// faulty_env (without a fault) reports the metrics 0 and 0.25 on every step
+TEST(Evaluation, ReportsEachMetricSummedOverTheEpisode) {
+  TempDir dir;
+  const std::string faulty = std::string(" --plugin-dir '") + SRL_TEST_FAULTY_PLUGIN_DIR + "'";
+  const std::string run = dir / "run";
+  ASSERT_EQ(RunCli("train --algo ppo --env faulty_env --iterations 1 --set steps_per_iteration=256" + faulty +
+                   " --out " + run)
+                .code,
+            0);
+  const CliResult r = RunCli("eval " + run + " --episodes 3" + faulty);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("the sum of each metric"), std::string::npos) << r.out;
+  const json e = ReadJson(run + "/eval/latest-mean.json");
+  for (const json& ep : e["episodes"]) {
+    EXPECT_EQ(ep["metric_sums"]["first"].get<double>(), 0.0) << ep;
+    EXPECT_DOUBLE_EQ(ep["metric_sums"]["second"].get<double>(), 0.25 * ep["length"].get<double>()) << ep;
+  }
+  EXPECT_DOUBLE_EQ(e["metric_sums"]["second"]["mean"].get<double>(), 0.25 * e["length"]["mean"].get<double>());
+}
+
 TEST(Evaluation, BadRequestsAreRefusedByName) {
   TempDir dir;
   const std::string run = dir / "run";
