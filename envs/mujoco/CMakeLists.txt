@@ -29,10 +29,16 @@ add_custom_command(
 # renderer draws where there is no GPU). Never OSMesa beside EGL: MuJoCo would find GL
 # functions through whichever it finds first.
 find_library(EGL_LIBRARY EGL REQUIRED)
-add_library(srl_mujoco_envs STATIC circle_task.cc locomotion.cc mujoco_runtime.cc offscreen_renderer.cc robots.cc
-  "${generated}")
-target_include_directories(srl_mujoco_envs PUBLIC "${CMAKE_CURRENT_BINARY_DIR}/generated" "${MUJOCO_INCLUDE_DIR}")
-target_link_libraries(srl_mujoco_envs PUBLIC srl::sdk "${MUJOCO_LIBRARY}" "${EGL_LIBRARY}")
+# MuJoCo's error handling, model compilation and offscreen rendering, shared with the
+# navigation family (envs/navigation).
+add_library(srl_mujoco_runtime STATIC mujoco_runtime.cc offscreen_renderer.cc)
+target_include_directories(srl_mujoco_runtime PUBLIC "${MUJOCO_INCLUDE_DIR}")
+target_link_libraries(srl_mujoco_runtime PUBLIC srl::sdk "${MUJOCO_LIBRARY}" "${EGL_LIBRARY}")
+set_target_properties(srl_mujoco_runtime PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+
+add_library(srl_mujoco_envs STATIC circle_task.cc locomotion.cc robots.cc "${generated}")
+target_include_directories(srl_mujoco_envs PUBLIC "${CMAKE_CURRENT_BINARY_DIR}/generated")
+target_link_libraries(srl_mujoco_envs PUBLIC srl_mujoco_runtime)
 set_target_properties(srl_mujoco_envs PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
 srl_add_plugin(srl_mujoco SOURCES plugin.cc LIBRARIES srl_mujoco_envs)

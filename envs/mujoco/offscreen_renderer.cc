@@ -114,6 +114,8 @@ OffscreenRenderer::OffscreenRenderer(const mjModel& model, int width, int height
   scratch_ = mj_makeData(model_);
   mjv_defaultScene(&scene_);
   mjv_defaultOption(&option_);
+  // every geom group: a model that sorts its geoms into groups shows them all
+  std::fill_n(option_.geomgroup, mjNGROUP, 1);
   mjr_defaultContext(&context_);
   mjv_makeScene(model_, &scene_, 2000);
   mjr_makeContext(model_, &context_, mjFONTSCALE_100);
@@ -127,6 +129,13 @@ OffscreenRenderer::~OffscreenRenderer() {
   mjv_freeScene(&scene_);
   mj_deleteData(scratch_);
   mj_deleteModel(model_);
+}
+
+void OffscreenRenderer::MatchPlacement(const mjModel& model) {
+  std::copy_n(model.body_pos, 3 * model.nbody, model_->body_pos);
+  std::copy_n(model.body_quat, 4 * model.nbody, model_->body_quat);
+  std::copy_n(model.geom_pos, 3 * model.ngeom, model_->geom_pos);
+  std::copy_n(model.geom_quat, 4 * model.ngeom, model_->geom_quat);
 }
 
 void OffscreenRenderer::Draw(const mjData& data, const std::string& camera, int track_body, std::span<uint8_t> rgb) {

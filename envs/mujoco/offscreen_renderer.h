@@ -25,6 +25,10 @@ class OffscreenRenderer {
   int width() const { return width_; }
   int height() const { return height_; }
 
+  // Takes the body and geom placement (body_pos, body_quat, geom_pos, geom_quat) of `model`,
+  // the model the renderer was made from, whose bodies were moved since.
+  void MatchPlacement(const mjModel& model);
+
   // Draws `data` into `rgb` (width * height * 3 bytes, rows top to bottom) from the model's
   // camera `camera`, or for "" a camera aimed at body `track_body` from the side, slightly above.
   // Throws sdk::Error for an unknown camera, naming the model's cameras.

@@ -22,3 +22,6 @@ target_compile_definitions(mujoco_render_test PRIVATE
 
 # The navigation tasks' core (envs/navigation): level tables, layout sampling, pseudo-lidar.
 srl_add_test(navigation_core_test SOURCES navigation_core_test.cc LIBRARIES srl_navigation_core)
+
+# The navigation tasks (envs/navigation): their scene, task logic and rendering.
+srl_add_test(navigation_env_test SOURCES navigation_env_test.cc LIBRARIES srl_navigation_envs srl_host)

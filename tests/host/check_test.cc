@@ -42,7 +42,7 @@ TEST(Check, EveryBundledPluginPasses) {
     EXPECT_NE(r.out.find(": 0 checks failed"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("PASS  descriptor"), std::string::npos) << r.out;
   }
-  EXPECT_EQ(plugins, 8);
+  EXPECT_EQ(plugins, 9);
 }
 
 // The broken plugin `file` (in the bad-plugin folder) fails exactly the checks that contain
