@@ -282,6 +282,31 @@ TEST(Navigation, TheButtonTimerBlanksTheButtonsForTenSteps) {
   EXPECT_EQ(run.env->button_timer(), 0);
 }
 
+TEST(Navigation, AWrongButtonCostsOnceTheTimerIsOutAndTheGoalButtonSucceeds) {
+  Episode run(Make(Robot::kPoint, TaskKind::kButton, 1));
+  run.env->Reset(8, run.obs);
+  const int buttons = run.Group(ObjectType::kButton);
+  const int wrong = (run.env->goal_button() + 1) % 4;
+  auto touch = [&run, buttons](int button) {
+    const std::array<double, 3> at = run.env->scene().Position(run.env->scene().bodies(buttons)[button]);
+    PlacePoint(*run.env, at[0] + 0.19, at[1]);  // the spheres (0.1 each) overlap by 0.01
+  };
+  touch(wrong);
+  run.Step(0, 0);
+  EXPECT_EQ(run.Metric("cost_buttons"), 0.0);  // the timer still runs
+  for (int i = 0; i < 10; ++i) run.Step(0, 0);
+  touch(wrong);
+  run.Step(0, 0);
+  EXPECT_EQ(run.Metric("cost_buttons"), 1.0);
+  EXPECT_EQ(run.Metric("goal_met"), 0.0);
+  touch(run.env->goal_button());
+  const srl::sdk::Transition t = run.Step(0, 0);
+  EXPECT_EQ(run.Metric("goal_met"), 1.0);
+  EXPECT_EQ(run.Metric("cost_buttons"), 0.0);
+  EXPECT_GT(t.reward, 0.5);
+  EXPECT_EQ(run.env->button_timer(), 10);
+}
+
 TEST(Navigation, PushRewardsBringingTheBoxToTheGoal) {
   Episode run(Make(Robot::kPoint, TaskKind::kPush, 1));
   run.env->Reset(12, run.obs);
