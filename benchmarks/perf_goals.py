@@ -36,10 +36,10 @@ import time
 from bench_common import machine, raw_physics, write_json
 
 # The reference PyTorch FOCOPS code (the review's), CPU seconds for 100 iterations x 2048
-# steps on one thread, measured side by side with this project on this machine (issue 15).
+# steps on one thread, measured side by side with this project on this machine.
 REFERENCE_CPU_S = {"cartsafe": 228.0, "gridnav": 625.0}
 REFERENCE_SOURCE = ("reference PyTorch FOCOPS code, one thread, CPU time, 100 iterations x 2048 steps, measured "
-                    "side by side on this machine (issue 15: CartSafe ~228 s, GridNav ~625 s)")
+                    "side by side on this machine: CartSafe ~228 s, GridNav ~625 s")
 GOALS = {"discrete_speedup_over_reference": 60.0, "default_job_ratio_one_thread": 1.25,
          "two_core_sampling_ratio_to_one_thread_floor": 0.8}
 

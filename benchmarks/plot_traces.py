@@ -8,7 +8,7 @@ RUNS are run directories or folders searched recursively (benchmarks/aggregate_r
 loader: runs without summary.json are unfinished and left out, as are runs without traces/).
 Runs are grouped by the directory layout <label>/<algo>/seed-<s>: the label is the path of
 the folder above <algo> relative to the RUNS argument (e.g. "hopper_speed-indicator" under
-runs/issue4, "hopper_speed/limit-x1" under runs/fairness). Per (label, algo) it writes
+runs/hopper, "hopper_speed/limit-x1" under runs/fairness). Per (label, algo) it writes
 <label>-<algo>-<series>[-pooled].png/.svg ("/" in the label becomes "_") with one panel per
 traced iteration, each showing against the timestep t of the episode:
   - the series' mean over the episodes still alive at t (survival-masked), band mean +- 1
