@@ -35,6 +35,12 @@ add_test(NAME Install.ExamplesBuildAndTrainAgainstAMovedInstall
 # COST: the two long tests start first, so that the short ones fill the other core beside them
 set_tests_properties(Install.ExamplesBuildAndTrainAgainstAMovedInstall PROPERTIES TIMEOUT 600 COST 1000)
 
+# The pages against the build: the versions and formats they state, the paths and links
+# they name (tests/docs/pages_test.py); skipped (exit 77) outside a git checkout.
+add_test(NAME Docs.PagesStateTheBuildsVersionsAndNameTrackedPaths
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/docs/pages_test.py $<TARGET_FILE:safe-rl-bench> ${PROJECT_SOURCE_DIR})
+set_tests_properties(Docs.PagesStateTheBuildsVersionsAndNameTrackedPaths PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77)
+
 # grid --backend slurm on a real single-node Slurm cluster (tests/slurm/); skipped (exit 77)
 # with a message where munge and Slurm are missing or cannot start.
 add_test(NAME Slurm.GridEndToEndOnARealCluster COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/slurm_test.sh ${CMAKE_BINARY_DIR})
