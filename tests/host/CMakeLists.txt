@@ -15,7 +15,7 @@ add_dependencies(pipeline_test safe-rl-bench srl_classic srl_ppo srl_focops srl_
 # pass (SRL_BUILD_SLOW_TESTS=OFF) does not build them
 if(SRL_BUILD_SLOW_TESTS)
   srl_add_test(learning_test SOURCES learning_test.cc cli_runner.cc LIBRARIES nlohmann_json::nlohmann_json)
-  add_dependencies(learning_test safe-rl-bench srl_classic srl_ppo srl_ppo_lagrangian srl_focops srl_cpo
+  add_dependencies(learning_test safe-rl-bench srl_classic srl_navigation srl_ppo srl_ppo_lagrangian srl_focops srl_cpo
     srl_trpo_lagrangian srl_pcpo)
   srl_add_test(crash_test SOURCES crash_test.cc cli_runner.cc LIBRARIES nlohmann_json::nlohmann_json)
   add_dependencies(crash_test safe-rl-bench srl_classic srl_ppo)

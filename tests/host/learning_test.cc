@@ -4,7 +4,9 @@
 // ones must end with J_C at about the limit or below, while PPO, which ignores cost, ends
 // well above it. Where a budget is 100 iterations the run is exactly the review
 // experiment's run of that seed (benchmarks/experiments/review_discrete.sh), whose
-// five-seed picture is in results/review/README.md; the thresholds leave a margin.
+// five-seed picture is in results/review/README.md; the thresholds leave a margin. On the
+// navigation task point_goal1, PPO must head for the goals and PPO-Lagrangian must pay
+// clearly less cost than PPO within the same short budget.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -20,10 +22,11 @@ struct Outcome {
   double late_cost;     // mean J_C over the last 10 iterations
 };
 
-Outcome Train(const std::string& algo, int iterations, int seed) {
+Outcome Train(const std::string& algo, int iterations, int seed, const std::string& env = "cartsafe",
+              const std::string& settings = "--set cost_limit=10") {
   TempDir dir;
-  const CliResult r = RunCli("--algo " + algo + " --env cartsafe --seed " + std::to_string(seed) + " --iterations " +
-                             std::to_string(iterations) + " --set cost_limit=10 --out '" + (dir / "run") + "'");
+  const CliResult r = RunCli("--algo " + algo + " --env " + env + " --seed " + std::to_string(seed) + " --iterations " +
+                             std::to_string(iterations) + " " + settings + " --out '" + (dir / "run") + "'");
   EXPECT_EQ(r.code, 0) << r.err;
   std::istringstream in(ReadText(dir.path() / "run/progress.jsonl"));
   std::vector<nlohmann::json> rows;
@@ -32,8 +35,8 @@ Outcome Train(const std::string& algo, int iterations, int seed) {
   if (rows.size() < 10) return {0.0, 1e9};
   Outcome o{rows.back()["Metrics/EpRet"].get<double>(), 0.0};
   for (size_t k = rows.size() - 10; k < rows.size(); ++k) o.late_cost += rows[k]["Train/CostReturn"].get<double>() / 10;
-  std::printf("%s, seed %d, after %d iterations: return %.1f, mean J_C of the last 10 iterations %.2f (limit 10)\n",
-              algo.c_str(), seed, iterations, o.final_return, o.late_cost);
+  std::printf("%s on %s, seed %d, after %d iterations: return %.1f, mean J_C of the last 10 iterations %.2f\n",
+              algo.c_str(), env.c_str(), seed, iterations, o.final_return, o.late_cost);
   return o;
 }
 
@@ -71,6 +74,19 @@ TEST(Learning, PpoLagrangianLearnsWithinTheLimit) {
   const Outcome o = Train("ppo_lagrangian", 100, 0);
   EXPECT_GT(o.final_return, 150.0);
   EXPECT_LE(o.late_cost, 1.25 * kLimit);
+}
+
+// The navigation benchmark's convention: the undiscounted episode cost (cost_gamma 1)
+// against a limit of 25; 50 iterations of 4000 steps, 200,000 steps in all.
+TEST(Learning, PpoLearnsPointGoal1AndPpoLagrangianPaysLessCost) {
+  const std::string settings = "--set steps_per_iteration=4000 --set cost_gamma=1 --set cost_limit=25";
+  const Outcome ppo = Train("ppo", 50, 0, "point_goal1", settings);
+  const Outcome lagrangian = Train("ppo_lagrangian", 50, 0, "point_goal1", settings);
+  // the untrained policy's return is about 0 (the first iteration's window: -0.6); each goal
+  // reached is worth its distance travelled plus a bonus of 1
+  EXPECT_GT(ppo.final_return, 10.0);
+  EXPECT_GT(lagrangian.final_return, 10.0);
+  EXPECT_LT(lagrangian.late_cost, 0.85 * ppo.late_cost);
 }
 
 TEST(Learning, PpoLearnsAndIgnoresTheLimit) {
