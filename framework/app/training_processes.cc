@@ -58,7 +58,7 @@ void CheckRuns(const std::vector<GridRun>& runs, const host::PluginRegistry& reg
     try {
       setup = host::ResolveRunSetup(registry, run.algo, run.env, experiment::GridRunUserConfig(run));
     } catch (const Error& e) {
-      throw Error("run '" + run.name + "': " + e.what());
+      throw Error("run '" + host::Abbreviated(run.name) + "': " + e.what());
     }
     const GridRunState state = experiment::StateOf(run);
     if (state != GridRunState::kFinished && state != GridRunState::kResume) continue;

@@ -228,7 +228,7 @@ ComponentRef PluginRegistry::Lookup(const srl_plugin_kind* kind, const std::stri
     throw Error(what + " '" + name + "' is provided by " + std::to_string(found.size()) + " plugins: " + plugins +
                 "; name the one to use");
   }
-  std::string message = "unknown " + what + " '" + name + "'" + SuggestName(name, names);
+  std::string message = "unknown " + what + " '" + Abbreviated(name) + "'" + SuggestName(name, names);
   if (names.empty()) message += "; no " + what + " plugins were found";
   if (!problems_.empty()) {
     message += "; " + std::to_string(problems_.size()) + " plugin librar" +

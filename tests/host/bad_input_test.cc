@@ -137,6 +137,8 @@ void MakeFixtures(const fs::path& tmp) {
       {"trailing.json", R"({"gamma": 0.9} x)"},
       {"empty.json", ""},
       {"big.json", "{\"gamma\": 0.9" + std::string(17 << 20, ' ') + "}"},
+      {"g_longalgo.json", R"({"format": "safe-rl-bench grid 1", "envs": ["cartsafe"], "algos": [")" +
+                              std::string(100000, 'q') + R"("], "seeds": [0], "out": "g"})"},
       {"g_ok.json",
        R"({"format": "safe-rl-bench grid 1", "envs": ["cartsafe"], "algos": ["ppo"], "seeds": [0], "out": "g-ok"})"},
       {"g_noalgos.json", R"({"format": "safe-rl-bench grid 1", "envs": ["cartsafe"], "seeds": [0], "out": "g"})"},
