@@ -19,7 +19,10 @@ bin=$prefix/bin/safe-rl-bench
 
 "$bin" --version | grep -q "^safe-rl-bench [0-9]*\.[0-9]*\.[0-9]* (plugin ABI [0-9]*\.[0-9]*, commit " ||
   fail "--version printed: $("$bin" --version)"
-"$bin" list | grep -q "$prefix/lib/safe-rl-bench/plugins/srl_focops.so" ||
+# the listing is taken whole first: grep -q leaves at its first match, and a listing longer
+# than the binary's output buffer would then end in a broken pipe, which pipefail fails
+listing=$("$bin" list)
+grep -q "$prefix/lib/safe-rl-bench/plugins/srl_focops.so" <<< "$listing" ||
   fail "the moved install does not find its own plugins"
 [ -f "$prefix/share/man/man1/safe-rl-bench.1" ] || fail "no man page"
 [ -f "$prefix/share/bash-completion/completions/safe-rl-bench" ] || fail "no bash completion"
