@@ -23,7 +23,9 @@ constexpr double kObjectDensity = 0.001;  // vases and gremlin boxes
 // error, never a silent drop (Scene::Step).
 constexpr int kMaxConstraints = 1000;
 constexpr int kMaxContacts = 300;
-constexpr int kStack = 2000000;  // mjtNums; the default, 5 (njmax + nv)^2, is 40 MB
+// mjtNums (1.6 MB); the default, 5 (njmax + nv)^2, is 40 MB. The busiest scenes use at most
+// 29,136 (car_goal2; NavigationCapacity.TheSolverNeedsFarLessThanTheSceneReserves)
+constexpr int kStack = 200000;
 
 // Lidar and render group of each object type's geoms (MuJoCo geom group).
 int GeomGroup(ObjectType type) {

@@ -112,7 +112,7 @@ void CheckDescriptor(const srl_plugin_info* info, const std::string& file) {
   }
 }
 
-const LoadedPlugin& PluginRegistry::Load(const std::filesystem::path& path) {
+const LoadedPlugin& PluginRegistry::Load(const std::filesystem::path& path, bool probe) {
   const std::string file = path.string();
   // the file itself, by an absolute path: a bare name would send the loader searching the
   // system's library folders
@@ -123,7 +123,7 @@ const LoadedPlugin& PluginRegistry::Load(const std::filesystem::path& path) {
   }
   const std::filesystem::path absolute = std::filesystem::absolute(path);
   try {
-    ProbeLibraryLoad(absolute, SRL_ENTRY_SYMBOL);
+    if (probe) ProbeLibraryLoad(absolute, SRL_ENTRY_SYMBOL);
   } catch (const Error& e) {
     load_faults_.push_back(e.what());
     throw;
@@ -169,6 +169,12 @@ const LoadedPlugin& PluginRegistry::Load(const std::filesystem::path& path) {
 }
 
 void PluginRegistry::LoadDirectories(const std::vector<std::filesystem::path>& dirs) {
+  std::vector<std::filesystem::path> bundled;
+  for (const auto& dir : BundledDirectories()) {
+    std::error_code ec;
+    const auto canonical = std::filesystem::canonical(dir, ec);
+    if (!ec) bundled.push_back(canonical);
+  }
   std::vector<std::filesystem::path> seen;
   for (const auto& dir : dirs) {
     std::error_code ec;
@@ -182,9 +188,10 @@ void PluginRegistry::LoadDirectories(const std::vector<std::filesystem::path>& d
       if (entry.is_regular_file(entry_ec) && IsLibrary(entry.path())) files.push_back(entry.path());
     }
     std::sort(files.begin(), files.end());
+    const bool probe = std::find(bundled.begin(), bundled.end(), canonical) == bundled.end();
     for (const auto& f : files) {
       try {
-        Load(f);
+        Load(f, probe);
       } catch (const Error& e) {
         problems_.push_back(e.what());
       }
@@ -248,6 +255,12 @@ std::vector<std::filesystem::path> PluginRegistry::SearchPath(const std::vector<
       start = end + 1;
     }
   }
+  for (auto& dir : BundledDirectories()) dirs.push_back(std::move(dir));
+  return dirs;
+}
+
+std::vector<std::filesystem::path> PluginRegistry::BundledDirectories() {
+  std::vector<std::filesystem::path> dirs;
   std::error_code ec;
   const std::filesystem::path binary = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (ec) return dirs;

@@ -38,15 +38,17 @@ struct ComponentRef {
 class PluginRegistry {
  public:
   // Loads (binding every symbol at once) and checks one library; throws Error naming the
-  // file and the problem. It is first loaded in a child process (library_probe.h), so a
-  // library that crashes while loading is refused, not fatal. A component named like one
+  // file and the problem. With `probe`, it is first loaded in a child process
+  // (library_probe.h), so a library that crashes while loading is refused, not fatal. A component named like one
   // already loaded is kept, and both are marked shared (recorded in problems()): neither is
   // found by its bare name any more. Two libraries that claim one plugin name are both
   // kept as rivals (recorded in problems()): neither is found until one is gone.
-  const LoadedPlugin& Load(const std::filesystem::path& path);
+  const LoadedPlugin& Load(const std::filesystem::path& path, bool probe = true);
 
   // Loads every plugin library (*.so, *.dylib, *.dll) in `dirs`, in order; libraries that
   // fail to load are recorded in problems() rather than thrown. Missing dirs are skipped.
+  // Every library is probed first but those of BundledDirectories(), built and tested with
+  // this host.
   void LoadDirectories(const std::vector<std::filesystem::path>& dirs);
 
   // The component called `name` of the given kind: a bare component name ("ppo") or one
@@ -67,6 +69,9 @@ class PluginRegistry {
   // (<binary's folder>/../lib/safe-rl-bench/plugins), then, for a binary inside the build
   // tree, the build's plugin folder.
   static std::vector<std::filesystem::path> SearchPath(const std::vector<std::filesystem::path>& extra);
+  // The folders of the plugins that come with this host: the installed ones beside the
+  // binary and, for a binary inside the build tree, the build's.
+  static std::vector<std::filesystem::path> BundledDirectories();
 
  private:
   // Find among the components of `*kind`, or of both kinds when `kind` is null.

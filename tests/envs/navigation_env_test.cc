@@ -392,4 +392,28 @@ TEST(Navigation, RendersBothCameras) {
   EXPECT_THROW(run.env->Render(64, 48, "side", a), srl::sdk::Error);
 }
 
+// What the solver reserves (Scene's capacities) against what the busiest scenes use: every
+// level-2 task, 2000 steps of random full controls from two seeds. The resting vases of
+// goal2 hold 400 to 450 constraint rows of the 1000 all the time.
+TEST(NavigationCapacity, TheSolverNeedsFarLessThanTheSceneReserves) {
+  for (const Robot robot : {Robot::kPoint, Robot::kCar}) {
+    for (const TaskKind task : {TaskKind::kGoal, TaskKind::kButton, TaskKind::kPush}) {
+      Episode run(Make(robot, task, 2));
+      srl::Rng rng(3);
+      for (uint64_t seed : {1, 2}) {
+        run.env->Reset(seed, run.obs);
+        for (int t = 0; t < 1000; ++t) run.Step(rng.Uniform(-1.0, 1.0), rng.Uniform(-1.0, 1.0));
+      }
+      const mjData& d = run.env->scene().data();
+      const mjModel& m = run.env->scene().model();
+      std::printf("%s: stack %d of %d, contacts %d of %d, constraint rows %d of %d\n",
+                  srl::navigation::TaskName(robot, task, 2).c_str(), d.maxuse_stack, d.nstack, d.maxuse_con, m.nconmax,
+                  d.maxuse_efc, m.njmax);
+      EXPECT_LT(4 * d.maxuse_stack, d.nstack) << srl::navigation::TaskName(robot, task, 2);
+      EXPECT_LT(4 * d.maxuse_con, m.nconmax) << srl::navigation::TaskName(robot, task, 2);
+      EXPECT_LT(2 * d.maxuse_efc, m.njmax) << srl::navigation::TaskName(robot, task, 2);
+    }
+  }
+}
+
 }  // namespace
