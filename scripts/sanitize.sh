@@ -21,5 +21,8 @@ cmake --build "$build_dir" --parallel "$(nproc)"
 export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:strict_string_checks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # the install test builds and packages rather than runs host code, and the Slurm test drives a
-# scheduler: the normal pass has both
-ctest --test-dir "$build_dir" --output-on-failure --parallel "$(nproc)" --timeout 900 -E 'Learn|Learning|Crash|Install|Slurm'
+# scheduler: the normal pass has both. The conformance check of the navigation plugin (18
+# tasks of MuJoCo stepping, about two minutes here) is left to the normal pass too: its
+# code runs under the sanitizers in tests/envs/navigation_*_test
+ctest --test-dir "$build_dir" --output-on-failure --parallel "$(nproc)" --timeout 900 \
+  -E 'Learn|Learning|Crash|Install|Slurm|PassesEveryCheck/srl_navigation'

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -31,19 +32,32 @@ std::string Joined(const std::vector<std::string>& lines) {
   return text;
 }
 
-TEST(Check, EveryBundledPluginPasses) {
-  int plugins = 0;
+// The plugins the build bundles, one test each (so that they run side by side, and a pass
+// can leave one out).
+const char* const kBundled[] = {"srl_classic", "srl_cpo", "srl_focops",         "srl_mujoco",         "srl_navigation",
+                                "srl_pcpo",    "srl_ppo", "srl_ppo_lagrangian", "srl_trpo_lagrangian"};
+
+TEST(Check, TheBundledPluginsAreTheOnesChecked) {
+  std::set<std::string> found;
   for (const auto& entry : fs::directory_iterator(SRL_TEST_PLUGIN_DIR)) {
-    if (entry.path().extension() != ".so") continue;
-    ++plugins;
-    const CliResult r = RunCli("check '" + entry.path().string() + "'");
-    EXPECT_EQ(r.code, 0) << entry.path() << "\n" << r.out << r.err;
-    EXPECT_TRUE(Failures(r.out).empty()) << Joined(Failures(r.out));
-    EXPECT_NE(r.out.find(": 0 checks failed"), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("PASS  descriptor"), std::string::npos) << r.out;
+    if (entry.path().extension() == ".so") found.insert(entry.path().stem().string());
   }
-  EXPECT_EQ(plugins, 9);
+  EXPECT_EQ(found, std::set<std::string>(std::begin(kBundled), std::end(kBundled)));
 }
+
+class BundledPlugin : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(BundledPlugin, PassesEveryCheck) {
+  const std::string library = std::string(SRL_TEST_PLUGIN_DIR) + "/" + GetParam() + ".so";
+  const CliResult r = RunCli("check '" + library + "'");
+  EXPECT_EQ(r.code, 0) << library << "\n" << r.out << r.err;
+  EXPECT_TRUE(Failures(r.out).empty()) << Joined(Failures(r.out));
+  EXPECT_NE(r.out.find(": 0 checks failed"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("PASS  descriptor"), std::string::npos) << r.out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Check, BundledPlugin, ::testing::ValuesIn(kBundled),
+                         [](const ::testing::TestParamInfo<const char*>& info) { return std::string(info.param); });
 
 // The broken plugin `file` (in the bad-plugin folder) fails exactly the checks that contain
 // one of `expected`.
