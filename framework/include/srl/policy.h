@@ -1,5 +1,5 @@
 // A trained policy outside the framework: loads the policy.json that `safe-rl-bench export`
-// writes (format "safe-rl-bench policy 1", docs/policy-format.md) and computes its actions.
+// writes (format "safe-rl-bench policy 1", docs/using-a-trained-policy.md) and computes its actions.
 // Header-only, standard C++20 alone. The host's own deterministic evaluation (`eval --mode
 // mean`, the periodic Eval/* columns) runs this same code, so the actions agree bit for bit
 // with the host's given the same C library (tanh); every multiply-add is an explicit
