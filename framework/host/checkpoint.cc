@@ -14,8 +14,8 @@
 namespace srl::host {
 namespace {
 
-// format 3 binds the checkpoint to its run (configuration, progress hashes)
-constexpr std::string_view kMagic = "SRLCKPT3";
+// format 4 keeps each window episode's metric sums
+constexpr std::string_view kMagic = "SRLCKPT4";
 
 // The file a write to `path` replaces: `path` itself, or the file a symbolic link there
 // points to. Anything else that exists there (a folder, a device, a FIFO, a socket) is
@@ -69,7 +69,8 @@ std::string UnsealCheckpoint(const std::string& sealed, const std::string& file)
     throw Error("'" + file + "' is not a safe-rl-bench checkpoint");
   }
   if (sealed.compare(0, kMagic.size(), kMagic) != 0) {
-    // format 1 held double-precision networks, format 2 no binding to its run
+    // format 1 held double-precision networks, format 2 no binding to its run, format 3
+    // no metric sums
     throw Error("checkpoint '" + file + "' has format " + Printable(sealed.substr(0, kMagic.size())) +
                 "; this build reads " + std::string(kMagic) + " (resume it with the build that wrote it)");
   }

@@ -47,7 +47,10 @@ class CheckpointSaver {
   }
   void operator()(std::deque<EpisodeRecord>& episodes) {
     writer_.Put<uint64_t>(episodes.size());
-    for (const EpisodeRecord& e : episodes) writer_.Put(e);
+    for (EpisodeRecord& e : episodes) {
+      (*this)(e.ret), (*this)(e.cost_return), (*this)(e.cost_sum), (*this)(e.length);
+      writer_.PutVector(e.metric_sums);
+    }
   }
   void operator()(nlohmann::ordered_json& document) { writer_.PutString(document.dump()); }
   void operator()(std::string& text) { writer_.PutString(text); }
@@ -93,7 +96,11 @@ class CheckpointLoader {
   }
   void operator()(std::deque<EpisodeRecord>& episodes) {
     episodes.clear();
-    for (uint64_t n = reader_.Get<uint64_t>(); n > 0; --n) episodes.push_back(reader_.Get<EpisodeRecord>());
+    for (uint64_t n = reader_.Get<uint64_t>(); n > 0; --n) {
+      EpisodeRecord& e = episodes.emplace_back();
+      (*this)(e.ret), (*this)(e.cost_return), (*this)(e.cost_sum), (*this)(e.length);
+      e.metric_sums = reader_.GetVector<double>();
+    }
   }
   void operator()(nlohmann::ordered_json& document) {
     document = ParseJsonStrictly<nlohmann::ordered_json>(reader_.GetString(), "a checkpoint's document");

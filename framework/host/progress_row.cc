@@ -9,6 +9,10 @@
 namespace srl::host {
 namespace {
 
+nlohmann::json MeanOrNull(const std::vector<double>& x) {
+  return x.empty() ? nlohmann::json(nullptr) : nlohmann::json(Mean(x));
+}
+
 // Window statistics of one episode field: mean, std, min, max (null when empty).
 void AddWindow(nlohmann::ordered_json& row, const std::string& name, const std::vector<double>& x) {
   if (x.empty()) {
@@ -28,14 +32,11 @@ void AddEvaluation(nlohmann::ordered_json& row, const std::vector<EvalEpisode>& 
     rets.push_back(e.ret), costs.push_back(e.cost_return), cost_sums.push_back(e.cost_sum);
     lens.push_back(static_cast<double>(e.length));
   }
-  const auto mean_or_null = [&](const std::vector<double>& x) {
-    return x.empty() ? nlohmann::json(nullptr) : nlohmann::json(Mean(x));
-  };
-  row["Eval/EpRet"] = mean_or_null(rets);
+  row["Eval/EpRet"] = MeanOrNull(rets);
   row["Eval/EpRetStd"] = rets.empty() ? nlohmann::json(nullptr) : nlohmann::json(StdDev(rets, 0));
-  row["Eval/EpCost"] = mean_or_null(costs);
-  row["Eval/EpCostSum"] = mean_or_null(cost_sums);
-  row["Eval/EpLen"] = mean_or_null(lens);
+  row["Eval/EpCost"] = MeanOrNull(costs);
+  row["Eval/EpCostSum"] = MeanOrNull(cost_sums);
+  row["Eval/EpLen"] = MeanOrNull(lens);
   row["Eval/Episodes"] = static_cast<int64_t>(episodes.size());
   row["Time/Eval"] = seconds;
 }
@@ -54,8 +55,13 @@ nlohmann::ordered_json ProgressRow(const RunCounters& counters, const IterationF
   AddWindow(row, "Metrics/EpRet", rets);
   AddWindow(row, "Metrics/EpCost", costs);
   AddWindow(row, "Metrics/EpCostSum", cost_sums);
-  row["Metrics/EpLen"] = lens.empty() ? nlohmann::json(nullptr) : nlohmann::json(Mean(lens));
+  row["Metrics/EpLen"] = MeanOrNull(lens);
   row["Metrics/EpisodesEnded"] = f.episodes_ended;
+  for (size_t m = 0; m < f.metric_names.size(); ++m) {
+    std::vector<double> sums;
+    for (const EpisodeRecord& e : counters.window) sums.push_back(e.metric_sums[m]);
+    row["Metrics/EpSum/" + f.metric_names[m]] = MeanOrNull(sums);
+  }
   row["Train/CostReturn"] = f.cost_return;
   row["Train/CostLimit"] = f.cost_limit;
   row["Train/KL"] = f.kl;

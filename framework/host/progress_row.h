@@ -1,11 +1,14 @@
 // The progress row of one iteration (progress.jsonl / progress.csv): the episode window's
-// figures, the batch's training figures, the algorithm's statistics, the safety counters
-// and the timings, under the documented column names.
+// figures (each environment metric's episode sum among them), the batch's training figures,
+// the algorithm's statistics, the safety counters and the timings, under the documented
+// column names.
 #ifndef SRL_HOST_PROGRESS_ROW_H_
 #define SRL_HOST_PROGRESS_ROW_H_
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "critics.h"
 #include "evaluation.h"
@@ -15,9 +18,10 @@ namespace srl::host {
 
 // What one iteration measured besides the run's counters.
 struct IterationFigures {
-  int64_t episodes_ended = 0;  // in this batch
-  int64_t steps = 0;           // of this batch
-  double cost_return = 0.0;    // J_C the update was given
+  int64_t episodes_ended = 0;             // in this batch
+  int64_t steps = 0;                      // of this batch
+  std::vector<std::string> metric_names;  // the environment's, for the Metrics/EpSum/* columns
+  double cost_return = 0.0;               // J_C the update was given
   double cost_limit = 0.0;
   double kl = 0.0, entropy = 0.0;  // batch means after the update
   nlohmann::json policy_std;       // mean std of a Gaussian policy; null for a categorical one

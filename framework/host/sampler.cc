@@ -62,7 +62,9 @@ class Sampler::Batch {
         steps_(config_.steps_per_iteration / v_),
         box_(spec_.action_kind == SRL_SPACE_BOX),
         input_rows_(sampler.state_indices_ ? 1 : spec_.obs_dim),
-        lanes_(v_) {}
+        lanes_(v_) {
+    for (Lane& lane : lanes_) lane.running.metric_sums.assign(spec_.num_metrics, 0.0);
+  }
 
   void Run() {
     Clear();
@@ -227,6 +229,7 @@ class Sampler::Batch {
     ep.cost_return += lane.cost_discount * r.cost;
     ep.cost_sum += r.cost;
     ++ep.length;
+    for (int m = 0; m < spec_.num_metrics; ++m) ep.metric_sums[m] += sampler_.metrics_(m, i);
     lane.cost_discount *= config_.cost_gamma;
     // the host enforces the spec's time limit whatever the plugin reports
     const bool truncated = !r.terminated && (r.truncated || ep.length >= spec_.time_limit);
@@ -244,8 +247,9 @@ class Sampler::Batch {
                     : last       ? EpisodeFate::kBatchEnd
                                  : EpisodeFate::kRunning;
     if (ended) {
-      lane.episodes.emplace_back(k, ep);
+      lane.episodes.emplace_back(k, std::move(ep));
       ep = EpisodeRecord{};
+      ep.metric_sums.assign(spec_.num_metrics, 0.0);
       lane.cost_discount = 1.0;
       if (!last) Reset(i);
     } else {

@@ -24,6 +24,7 @@ struct EpisodeRecord {
   double cost_return = 0.0;  // sum_t cost_gamma^t c_t
   double cost_sum = 0.0;     // undiscounted cost
   int64_t length = 0;
+  std::vector<double> metric_sums;  // per metric of the spec, its sum over the episode's steps
 };
 
 // How a step's episode went on after it.

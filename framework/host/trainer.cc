@@ -263,6 +263,7 @@ void Trainer::Iterate() {
   // the progress row, then the checkpoint that covers it
   figures.episodes_ended = static_cast<int64_t>(rollout_.episodes.size());
   figures.steps = config_.steps_per_iteration;
+  figures.metric_names = sampler_.metric_names();
   figures.cost_return = cost_return;
   figures.cost_limit = config_.cost_limit;
   figures.kl = update.kl;

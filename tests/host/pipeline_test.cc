@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -193,6 +194,24 @@ TEST(Pipeline, ResumeReproducesAnUninterruptedRun) {
   EXPECT_EQ(ProgressWithoutTime(whole), ProgressWithoutTime(parts));
   EXPECT_EQ(CsvWithoutTime(whole), CsvWithoutTime(parts));
   EXPECT_EQ(SummaryWithoutTime(whole), SummaryWithoutTime(parts));
+}
+
+// Each environment metric's episode sum reaches the rows: on PointGoal1 only the hazards
+// are constrained, so the steps spent in them are the episode's cost, and no vase costs.
+TEST(Pipeline, ProgressRowsSumEachMetricOverTheEpisode) {
+  TempDir dir;
+  const fs::path run = dir / "run";
+  const CliResult r = RunCli(
+      "--algo ppo --env point_goal1 --iterations 1 --set steps_per_iteration=2000 "
+      "--set critic_epochs=1 --set algo.epochs=1 --out '" +
+      run.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json row = ReadJson(run / "progress.jsonl");
+  EXPECT_EQ(row["Metrics/EpSum/cost_hazards"], row["Metrics/EpCostSum"]) << row.dump();
+  EXPECT_EQ(row["Metrics/EpSum/cost_vases"], 0.0);
+  const double goals = row["Metrics/EpSum/goal_met"].get<double>();
+  EXPECT_EQ(goals, std::floor(goals));
+  EXPECT_NE(ReadText(run / "progress.csv").find("Metrics/EpSum/goal_met"), std::string::npos);
 }
 
 // The "Algo/epochs" column of every progress row.

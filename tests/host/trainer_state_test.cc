@@ -50,7 +50,7 @@ struct Perturber {
     ++touched;
   }
   void operator()(std::deque<EpisodeRecord>& window) {
-    window.push_back(EpisodeRecord{1.5, 0.25, 0.5, 7});
+    window.push_back(EpisodeRecord{1.5, 0.25, 0.5, 7, {2.0, 3.0}});
     ++touched;
   }
   void operator()(nlohmann::ordered_json& row) {
