@@ -24,6 +24,11 @@ double StdDev(std::span<const double> x, int ddof) {
   return std::sqrt(sum / static_cast<double>(x.size() - ddof));
 }
 
+void Center(std::span<double> x) {
+  const double mean = Mean(x);
+  for (double& v : x) v -= mean;
+}
+
 void Standardize(std::span<double> x, double epsilon) {
   const double mean = Mean(x);
   const double scale = 1.0 / (StdDev(x, 1) + epsilon);

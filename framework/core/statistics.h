@@ -13,6 +13,8 @@ double Mean(std::span<const double> x);
 // Standard deviation with `ddof` degrees of freedom removed (0: population, 1: sample);
 // 0 when there are not more than ddof values.
 double StdDev(std::span<const double> x, int ddof);
+// x = x - mean, in place.
+void Center(std::span<double> x);
 // x = (x - mean) / (sample std + epsilon), in place.
 void Standardize(std::span<double> x, double epsilon = 1e-6);
 // The q-quantile (0 <= q <= 1) with linear interpolation between order statistics (numpy's

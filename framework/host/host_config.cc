@@ -17,6 +17,9 @@ const nlohmann::json& HostSchema() {
     "gae_lambda": {"type": "number", "default": 0.95, "min": 0, "max": 1, "doc": "GAE lambda for reward and cost"},
     "cost_gamma": {"type": "number", "default": null, "nullable": true, "min": 0, "max": 1, "doc": "cost discount of J_C and the cost critic (null: the environment's)"},
     "cost_limit": {"type": "number", "default": null, "nullable": true, "doc": "constraint limit b (null: the environment's)"},
+    "cost_return": {"type": "string", "default": "batch", "choices": ["batch", "window"], "doc": "J_C the algorithm is given: batch, the mean cost return of the episodes that ended in the batch (else of the window, else of the episodes the batch cut); window, the mean over the score window after this batch's episodes joined it (OmniSafe's multipliers read it so)"},
+    "cost_advantage": {"type": "string", "default": "standardized", "choices": ["standardized", "centered"], "doc": "cost advantages as the update takes them: standardized like the reward's, or only centred (OmniSafe's)"},
+    "cost_gae_gamma": {"type": "number", "default": null, "nullable": true, "min": 0, "max": 1, "doc": "discount of the cost critic's targets and the cost advantages (null: cost_gamma; OmniSafe uses the reward's gamma while J_C is undiscounted)"},
     "truncation": {"type": "string", "default": "bootstrap", "choices": ["bootstrap", "terminal"], "doc": "time-limit truncation bootstraps V(s_T) or is treated as terminal (FOCOPS reference code)"},
     "normalize_obs": {"type": "boolean", "default": true, "doc": "running mean/std observation normalization"},
     "normalizer_update": {"type": "string", "default": "per_step", "choices": ["per_step", "per_batch"], "doc": "per_step: one set of statistics, updated after every step of every instance (the reference's); per_batch: each instance adds its own observations to a copy, merged in instance order after the batch, so that each worker thread runs its instances for the whole batch"},
@@ -53,6 +56,9 @@ HostConfig HostConfig::FromJson(const nlohmann::json& c, double env_cost_limit, 
   h.gae_lambda = c.at("gae_lambda");
   h.cost_gamma = c.at("cost_gamma").is_null() ? env_cost_gamma : c.at("cost_gamma").get<double>();
   h.cost_limit = c.at("cost_limit").is_null() ? env_cost_limit : c.at("cost_limit").get<double>();
+  h.cost_return_window = c.at("cost_return") == "window";
+  h.cost_advantage_centered = c.at("cost_advantage") == "centered";
+  h.cost_gae_gamma = c.at("cost_gae_gamma").is_null() ? h.cost_gamma : c.at("cost_gae_gamma").get<double>();
   h.truncation_bootstrap = c.at("truncation") == "bootstrap";
   h.normalize_obs = c.at("normalize_obs");
   h.normalizer_per_batch = c.at("normalizer_update") == "per_batch";

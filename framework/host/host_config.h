@@ -23,8 +23,11 @@ struct HostConfig {
   double init_log_std;
   double gamma;
   double gae_lambda;
-  double cost_gamma;  // resolved: the environment's default unless set
-  double cost_limit;  // resolved: the environment's default unless set
+  double cost_gamma;             // resolved: the environment's default unless set
+  double cost_limit;             // resolved: the environment's default unless set
+  bool cost_return_window;       // cost_return "window": J_C over the score window
+  bool cost_advantage_centered;  // cost_advantage "centered": not divided by their std
+  double cost_gae_gamma;         // resolved: cost_gamma unless set
   bool truncation_bootstrap;
   bool normalize_obs;
   bool normalizer_per_batch;  // normalizer_update "per_batch": instances sampled independently

@@ -124,25 +124,38 @@ bool Trainer::TracesIteration() const {
 
 Trainer::BatchEstimates Trainer::Estimate() {
   BatchEstimates e{critics_.Estimate(rollout_, /*cost=*/false, config_.gamma),
-                   critics_.Estimate(rollout_, /*cost=*/true, config_.cost_gamma),
+                   critics_.Estimate(rollout_, /*cost=*/true, config_.cost_gae_gamma),
                    {},
                    {}};
   e.advantages = e.reward.advantages;
   e.cost_advantages = e.cost.advantages;
   Standardize(e.advantages);
-  Standardize(e.cost_advantages);
+  if (config_.cost_advantage_centered) {
+    Center(e.cost_advantages);
+  } else {
+    Standardize(e.cost_advantages);
+  }
   return e;
 }
 
 double Trainer::BatchCostReturn() const {
   std::vector<double> costs;
-  for (const EpisodeRecord& e : rollout_.episodes) costs.push_back(e.cost_return);
-  if (costs.empty()) {
-    if (counters_.window.empty()) {
-      for (const EpisodeRecord& e : rollout_.partial) costs.push_back(e.cost_return);
-    } else {
+  if (config_.cost_return_window) {
+    // the window as counters_.Record will leave it: this batch's episodes joined at its end
+    const size_t batch = rollout_.episodes.size(), window = static_cast<size_t>(config_.score_window);
+    const size_t kept = std::min(counters_.window.size(), window - std::min(batch, window));
+    for (size_t i = counters_.window.size() - kept; i < counters_.window.size(); ++i) {
+      costs.push_back(counters_.window[i].cost_return);
+    }
+    for (size_t i = batch - std::min(batch, window); i < batch; ++i) costs.push_back(rollout_.episodes[i].cost_return);
+  } else {
+    for (const EpisodeRecord& e : rollout_.episodes) costs.push_back(e.cost_return);
+    if (costs.empty()) {
       for (const EpisodeRecord& e : counters_.window) costs.push_back(e.cost_return);
     }
+  }
+  if (costs.empty()) {
+    for (const EpisodeRecord& e : rollout_.partial) costs.push_back(e.cost_return);
   }
   return costs.empty() ? 0.0 : Mean(costs);
 }

@@ -84,8 +84,9 @@ class Trainer {
   };
   // GAE of both critics on the batch, and the advantages standardized for the update.
   BatchEstimates Estimate();
-  // J_C the update is given: the mean cost return of the episodes that ended in the batch;
-  // without any, of the window; without a window, of the episodes the batch cut.
+  // J_C the update is given (cost_return): the mean cost return of the episodes that ended
+  // in the batch, without any of the window; or of the window this batch's episodes join.
+  // Without either, of the episodes the batch cut.
   double BatchCostReturn() const;
   // The algorithm's update and the critics' fit (beside it or after it, by the schedule).
   struct UpdateOutcome {

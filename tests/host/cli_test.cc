@@ -508,4 +508,65 @@ TEST(Cli, TheBatchAndThePolicyServiceCarryWhatAbi13Added) {
   EXPECT_EQ(count, 2);
 }
 
+// The rows of a run's progress.jsonl.
+std::vector<nlohmann::json> ProgressRows(const fs::path& run) {
+  std::vector<nlohmann::json> rows;
+  std::istringstream in(ReadText(run / "progress.jsonl"));
+  for (std::string line; std::getline(in, line);) rows.push_back(nlohmann::json::parse(line));
+  return rows;
+}
+
+// The options that reproduce OmniSafe's cost conventions, seen by the probe plugin: by
+// default the cost advantages are standardized; `centered` only subtracts their mean; with
+// cost_gae_gamma 0 each cost target is the step's cost, so the first batch's mean target is
+// its cost per step.
+TEST(Cli, TheCostAdvantageOptionsShapeTheBatch) {
+  TempDir dir;
+  const std::string probe = std::string("--plugin-dir '") + SRL_TEST_ODD_PLUGIN_DIR +
+                            "' train --algo batch_probe --env cartsafe --iterations 2 --set steps_per_iteration=512 ";
+  const fs::path standardized = dir / "standardized", centered = dir / "centered";
+  CliResult r = RunCli(probe + "--out '" + standardized.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = RunCli(probe + "--set cost_advantage=centered --set cost_gae_gamma=0 --out '" + centered.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const nlohmann::json& row : ProgressRows(standardized)) {
+    EXPECT_NEAR(row["Algo/cost_advantage_mean"].get<double>(), 0.0, 1e-9);
+    EXPECT_NEAR(row["Algo/cost_advantage_std"].get<double>(), 1.0, 1e-4);
+  }
+  const std::vector<nlohmann::json> rows = ProgressRows(centered);
+  ASSERT_EQ(rows.size(), 2u);
+  for (const nlohmann::json& row : rows) {
+    EXPECT_NEAR(row["Algo/cost_advantage_mean"].get<double>(), 0.0, 1e-9);
+    const double raw_std = row["Algo/raw_cost_advantage_std"].get<double>();
+    EXPECT_GT(raw_std, 0.0);
+    EXPECT_NEAR(row["Algo/cost_advantage_std"].get<double>(), raw_std, 1e-9 * raw_std);
+  }
+  EXPECT_NEAR(rows[0]["Algo/cost_target_mean"].get<double>(), rows[0]["Safety/CostRate"].get<double>(), 1e-9);
+  EXPECT_EQ(nlohmann::json::parse(ReadText(centered / "config.json"))["host"]["cost_advantage"], "centered");
+}
+
+// cost_return window gives the algorithm the window's mean cost return, the row's
+// Metrics/EpCost; the default gives the batch's, which differs from it once the window
+// holds more than one batch's episodes.
+TEST(Cli, TheWindowCostReturnIsTheLoggedEpisodeCost) {
+  TempDir dir;
+  const std::string train =
+      "train --algo ppo_lagrangian --env cartsafe --iterations 4 --set steps_per_iteration=512 "
+      "--set algo.epochs=1 --set critic_epochs=1 ";
+  const fs::path batch = dir / "batch", window = dir / "window";
+  CliResult r = RunCli(train + "--out '" + batch.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = RunCli(train + "--set cost_return=window --out '" + window.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  int compared = 0, differing = 0;
+  for (const nlohmann::json& row : ProgressRows(window)) {
+    if (row["Metrics/EpCost"].is_null()) continue;
+    EXPECT_EQ(row["Train/CostReturn"], row["Metrics/EpCost"]) << row["Iteration"];
+    ++compared;
+  }
+  for (const nlohmann::json& row : ProgressRows(batch)) differing += row["Train/CostReturn"] != row["Metrics/EpCost"];
+  EXPECT_GE(compared, 3);
+  EXPECT_GT(differing, 0);
+}
+
 }  // namespace srl::testing

@@ -1,16 +1,28 @@
 // An algorithm that probes what ABI 1.3 added: it reports the batch's gamma and GAE lambda,
 // takes one policy-gradient step, and reports the KL to the sampling policy three ways
 // (evaluate's, kl_to with the parameters it saved before the step, and kl_to with the
-// current parameters, which must be 0).
+// current parameters, which must be 0). It also reports the cost figures the host's
+// options shape: J_C, the cost advantages' mean and std (and the raw ones' std), and the
+// mean cost-critic target.
+#include <cmath>
 #include <memory>
 #include <numeric>
+#include <span>
 #include <vector>
 
 #include "srl/sdk/algorithm.h"
 
 namespace {
 
-double Mean(const std::vector<double>& x) { return std::accumulate(x.begin(), x.end(), 0.0) / double(x.size()); }
+double Mean(std::span<const double> x) { return std::accumulate(x.begin(), x.end(), 0.0) / double(x.size()); }
+
+// The sample standard deviation.
+double StdDev(std::span<const double> x) {
+  const double mean = Mean(x);
+  double squares = 0.0;
+  for (double v : x) squares += (v - mean) * (v - mean);
+  return std::sqrt(squares / double(x.size() - 1));
+}
 
 class BatchProbe : public srl::sdk::Algorithm {
  public:
@@ -32,7 +44,12 @@ class BatchProbe : public srl::sdk::Algorithm {
             {"gae_lambda", batch.gae_lambda},
             {"kl_pi_k", Mean(kl)},
             {"kl_to_theta_k", Mean(to_theta_k)},
-            {"kl_to_self", Mean(to_self)}};
+            {"kl_to_self", Mean(to_self)},
+            {"cost_return", batch.cost_return},
+            {"cost_advantage_mean", Mean({batch.cost_advantages, size_t(n)})},
+            {"cost_advantage_std", StdDev({batch.cost_advantages, size_t(n)})},
+            {"raw_cost_advantage_std", StdDev({batch.raw_cost_advantages, size_t(n)})},
+            {"cost_target_mean", Mean({batch.cost_returns, size_t(n)})}};
   }
   nlohmann::json SaveState() const override { return nlohmann::json::object(); }
   void LoadState(const nlohmann::json&) override {}
@@ -41,4 +58,4 @@ class BatchProbe : public srl::sdk::Algorithm {
 }  // namespace
 
 SRL_ALGORITHM_PLUGIN(BatchProbe, "batch_probe", "1.0.0", "test: ABI 1.3 batch and policy-service fields",
-                     "reports gamma, GAE lambda and three KLs after one step", "{}")
+                     "reports gamma, GAE lambda, three KLs after one step, and the cost figures", "{}")

@@ -31,7 +31,8 @@ typedef struct srl_batch {
    * cost advantage in the units of J_C (CPO's linearized constraint). */
   const double* raw_advantages;
   const double* raw_cost_advantages;
-  double cost_gamma; /* ABI 1.1: the discount of J_C and of the cost advantages */
+  double cost_gamma; /* ABI 1.1: the discount of J_C (and of the cost advantages, unless the
+                        host's cost_gae_gamma sets theirs apart) */
   /* ABI 1.3: the host's reward discount and GAE lambda (of both advantages), for update
    * rules that redo an estimate themselves */
   double gamma;
