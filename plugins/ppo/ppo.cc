@@ -16,10 +16,7 @@ class Ppo : public sdk::Algorithm {
   explicit Ppo(const nlohmann::json& c) : clip_(c.at("clip")), epochs_(sdk::EpochSettingsFrom(c)) {}
 
   nlohmann::json Update(const srl_batch& batch, const sdk::PolicyService& policy) override {
-    const std::span<const double> advantages(batch.advantages, batch.num_samples);
-    const sdk::EpochResult r = sdk::RunMinibatchEpochs(policy, batch.num_samples, epochs_,
-                                                       sdk::ClippedSurrogate(advantages, batch.old_logp, clip_));
-    return {{"epochs", r.epochs_run}, {"surrogate_loss", r.mean_loss}, {"grad_norm", r.mean_grad_norm}};
+    return sdk::ClippedSurrogateEpochs(policy, batch, {batch.advantages, size_t(batch.num_samples)}, clip_, epochs_);
   }
 
  private:

@@ -26,13 +26,10 @@ class PpoLagrangian : public sdk::Algorithm {
     lambda_.Update(violation);
     const std::vector<double> combined =
         lambda_.CombinedAdvantages(batch.advantages, batch.cost_advantages, batch.num_samples);
-    const sdk::EpochResult r = sdk::RunMinibatchEpochs(policy, batch.num_samples, epochs_,
-                                                       sdk::ClippedSurrogate(combined, batch.old_logp, clip_));
-    return {{"lambda", lambda_.value()},
-            {"violation", violation},
-            {"epochs", r.epochs_run},
-            {"surrogate_loss", r.mean_loss},
-            {"grad_norm", r.mean_grad_norm}};
+    nlohmann::json stats = sdk::ClippedSurrogateEpochs(policy, batch, combined, clip_, epochs_);
+    stats["lambda"] = lambda_.value();
+    stats["violation"] = violation;
+    return stats;
   }
 
   nlohmann::json SaveState() const override { return {{"lambda", lambda_.Save()}}; }

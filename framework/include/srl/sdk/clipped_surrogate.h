@@ -1,12 +1,15 @@
 // PPO's clipped surrogate, L = -mean_j min(r_j A_j, clip(r_j, 1 - eps, 1 + eps) A_j), as a
-// minibatch loss for RunMinibatchEpochs; PPO and PPO-Lagrangian differ only in A.
+// minibatch loss for RunMinibatchEpochs, and PPO's whole update on it; PPO and its
+// penalized variants differ only in A.
 #ifndef SRL_SDK_CLIPPED_SURROGATE_H_
 #define SRL_SDK_CLIPPED_SURROGATE_H_
 
 #include <algorithm>
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <span>
 
+#include "srl/abi/srl_algo.h"
 #include "srl/sdk/minibatch_epochs.h"
 
 namespace srl::sdk {
@@ -33,6 +36,16 @@ inline MinibatchLoss ClippedSurrogate(std::span<const double> advantages, const 
     }
     return loss;
   };
+}
+
+// PPO's update: minibatch epochs of the clipped surrogate on `advantages` (indexed by
+// sample) with the KL early stop. Returns its statistics (epochs, surrogate_loss, grad_norm).
+inline nlohmann::json ClippedSurrogateEpochs(const PolicyService& policy, const srl_batch& batch,
+                                             std::span<const double> advantages, double clip,
+                                             const EpochSettings& epochs) {
+  const EpochResult r =
+      RunMinibatchEpochs(policy, batch.num_samples, epochs, ClippedSurrogate(advantages, batch.old_logp, clip));
+  return {{"epochs", r.epochs_run}, {"surrogate_loss", r.mean_loss}, {"grad_norm", r.mean_grad_norm}};
 }
 
 }  // namespace srl::sdk

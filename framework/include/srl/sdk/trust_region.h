@@ -1,6 +1,6 @@
-// Second-order update machinery shared by CPO, TRPO-Lagrangian and PCPO: conjugate
-// gradient on Fisher-vector products, surrogate evaluation at a candidate theta, and the
-// backtracking line search that reverts when no step is accepted.
+// Second-order update machinery shared by CPO, PCPO and the TRPO family: conjugate
+// gradient on Fisher-vector products, surrogate evaluation at a candidate theta, the
+// backtracking line search that reverts when no step is accepted, and TRPO's whole step.
 #ifndef SRL_SDK_TRUST_REGION_H_
 #define SRL_SDK_TRUST_REGION_H_
 
@@ -185,6 +185,32 @@ inline LineSearchResult BacktrackingLineSearch(const PolicyService& policy, std:
   }
   policy.SetParams(theta_k);
   return LineSearchResult{-1, evaluate()};
+}
+
+// TRPO's step on the surrogate of `advantages` (indexed by sample): the natural gradient
+// scaled to length sqrt(2 delta) in the Fisher metric, then the backtracking line search
+// until the mean KL is within delta and the surrogate loss is no worse. Returns its
+// statistics (q, backtrack_step, kl, surrogate_loss).
+inline nlohmann::json TrustRegionStep(const PolicyService& policy, const srl_batch& batch,
+                                      std::span<const double> advantages, const TrustRegionSettings& tr) {
+  const std::vector<int64_t> all = AllSamples(batch.num_samples);
+  const std::vector<double> theta_k = policy.GetParams();
+  const std::span<const double> cost_adv(batch.cost_advantages, batch.num_samples);
+  const auto evaluate = [&] { return EvaluateSurrogates(policy, batch, all, advantages, cost_adv); };
+  const Surrogates old = evaluate();
+  const std::vector<double> g = SurrogateGradient(policy, all, advantages, -1.0);
+  const FisherSolve v = SolveFisher(FisherOperator(policy, all, tr.damping), g, tr.cg_iterations);
+  const double q = Dot(v.x, v.hx);
+  const double scale = q > 0 ? std::sqrt(2 * tr.target_kl / q) : 0.0;
+  std::vector<double> x(v.x);
+  for (double& xi : x) xi *= scale;
+  const LineSearchResult search = BacktrackingLineSearch(
+      policy, theta_k, x, tr.backtrack_ratio, tr.backtrack_iterations, evaluate,
+      [&](const Surrogates& now) { return now.mean_kl <= tr.target_kl && now.loss <= old.loss; });
+  return {{"q", q},
+          {"backtrack_step", search.accepted_step},
+          {"kl", search.final.mean_kl},
+          {"surrogate_loss", search.final.loss}};
 }
 
 // What CPO and PCPO share around their own step direction: the batch's samples and

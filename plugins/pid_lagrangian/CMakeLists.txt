@@ -1,0 +1,1 @@
+srl_add_plugin(srl_pid_lagrangian SOURCES pid_lagrangian.cc)
