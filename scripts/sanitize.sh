@@ -23,6 +23,7 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # the install test builds and packages rather than runs host code, and the Slurm test drives a
 # scheduler: the normal pass has both. The conformance check of the navigation plugin (18
 # tasks of MuJoCo stepping, about two minutes here) is left to the normal pass too: its
-# code runs under the sanitizers in tests/envs/navigation_*_test
+# code runs under the sanitizers in tests/envs/navigation_*_test. The README figures' check
+# is Python over committed files, no host code: the normal pass runs it
 ctest --test-dir "$build_dir" --output-on-failure --parallel "$(nproc)" --timeout 900 \
-  -E 'Learn|Learning|Crash|Install|Slurm|PassesEveryCheck/srl_navigation'
+  -E 'Learn|Learning|Crash|Install|Slurm|PassesEveryCheck/srl_navigation|ReadmeFigures'

@@ -41,6 +41,13 @@ add_test(NAME Docs.PagesStateTheBuildsVersionsAndNameTrackedPaths
   COMMAND ${PROJECT_SOURCE_DIR}/tests/docs/pages_test.py $<TARGET_FILE:safe-rl-bench> ${PROJECT_SOURCE_DIR})
 set_tests_properties(Docs.PagesStateTheBuildsVersionsAndNameTrackedPaths PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77)
 
+# The figures of the README pages against the committed runs and records they are made from
+# (benchmarks/readme_numbers.py --check: every generated block as the script writes it, the
+# paper leaderboard against its runs); reads about 240 committed runs, a few seconds.
+add_test(NAME Docs.ReadmeFiguresAreTheCommittedRunsFigures
+  COMMAND ${PROJECT_SOURCE_DIR}/benchmarks/readme_numbers.py --check --root ${PROJECT_SOURCE_DIR})
+set_tests_properties(Docs.ReadmeFiguresAreTheCommittedRunsFigures PROPERTIES TIMEOUT 60)
+
 # grid --backend slurm on a real single-node Slurm cluster (tests/slurm/); skipped (exit 77)
 # with a message where munge and Slurm are missing or cannot start.
 add_test(NAME Slurm.GridEndToEndOnARealCluster COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/slurm_test.sh ${CMAKE_BINARY_DIR})
