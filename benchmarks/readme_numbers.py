@@ -1280,6 +1280,64 @@ def results_per_batch_line(p):
             f(ref["final_return"]["std"], 0), f(cost(pb)), f(cost(ref)), lim(ref["cost_limit"])))
 
 
+@block("results-tune-table")
+def results_tune_table(p):
+    doc = read_json(p.root, "results/tune/tune.json")
+    rows = []
+    for e in doc["evaluations"]:
+        claim(e["feasible"] == (e["final_cost"] <= e["cost_limit"]), "feasible means the final cost meets the limit")
+        lo, hi = e["final_return_ci95"]
+        rows.append([str(e["evaluation"]), "%g" % e["point"]["algo.lambda"], "%g" % e["point"]["algo.nu_max"],
+                     "%s [%s, %s]" % (f(e["final_return"]), f(lo), f(hi)), f(e["final_cost"], 2),
+                     "yes" if e["feasible"] else "no"])
+    return table(["#", "lambda", "nu_max", "final return [95% CI]", "final window J_C", "feasible"], rows)
+
+
+@block("results-default-job-table")
+def results_default_job_table(p):
+    doc = read_json(p.root, "results/default_job.json")
+    floors = doc["raw_physics_before_between_after"]
+    us = [x["us_per_mj_step"] for x in floors]
+    rows = [["raw mj_step physics", "%s s (%s-%s us per mj_step)" % (", ".join(f(x["physics_s"]) for x in floors),
+                                                                   f(min(us)), f(max(us))), "1", "", "", ""]]
+    for key in ("threads=1", "threads=2"):
+        r = doc["runs"][key]
+        rows.append([key.replace("=", " = "), f(r["wall_s"]) + " s", "**%sx**" % f(r["ratio_to_physics"], 2),
+                     f(r["rollout_s"]) + " s", f(r["update_s"]) + " s", f(r["peak_rss_mib"]) + " MiB"])
+    return table(["", "wall", "/ raw physics around it", "sampling", "update", "peak RSS"], rows)
+
+
+@block("results-perf-algorithms")
+def results_perf_algorithms(p):
+    doc = read_json(p.root, "results/perf_algorithms.json")
+    measured = {r["iterations_measured"] for r in doc["rows"]}
+    per_iter = {r["steps_per_iteration"] for r in doc["rows"]}
+    claim(len(measured) == len(per_iter) == 1, "one iteration count and batch size")
+    m, raw = doc["machine"], doc["hopper_raw_physics"]
+    rows = [[r["env"], r["algo"], "{:,}".format(round(r["sampling_env_steps_per_s"])), f(r["sampling_ms"]),
+             f(r["update_ms"]), f(r["iteration_ms"]),
+             f(r["ratio_to_raw_physics"], 2) + "x" if "ratio_to_raw_physics" in r else ""] for r in doc["rows"]]
+    return ("Machine: %s, %d logical cores, %s thread; medians over %d iterations of %d steps.\n\n" % (
+        m["cpu"], m["logical_cores"], "one" if doc["threads"] == 1 else str(doc["threads"]), measured.pop(),
+        per_iter.pop())
+        + table(["env", "algo", "sampling env steps/s", "sampling ms", "update ms", "iteration ms", "/ raw physics"],
+                rows)
+        + "\nBare mj_step physics for %d Hopper steps: %s ms (%s us per mj_step).\n" % (
+            doc["rows"][0]["steps_per_iteration"], f(raw["ms_per_2048_steps"]), f(raw["us_per_mj_step"], 2)))
+
+
+@block("results-sampling-share")
+def results_sampling_share(p):
+    rows = read_json(p.root, "results/perf_algorithms.json")["rows"]
+
+    def share(envs):
+        s = [100 * r["sampling_ms"] / r["iteration_ms"] for r in rows if r["env"] in envs]
+        return "%s-%s %%" % (f(min(s), 0), f(max(s), 0))
+    return para("GridNav's observation is the 25x25 grid (625 values against CartSafe's 4), so its networks' first"
+                " layer is 156 times wider and the update dominates; sampling is %s of an iteration on CartSafe and"
+                " GridNav and %s on Hopper." % (share(("cartsafe", "gridnav")), share(("hopper_speed",))))
+
+
 # ---------------------------------------------------------------- rewriting and checking
 
 
