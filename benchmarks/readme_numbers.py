@@ -1338,6 +1338,32 @@ def results_sampling_share(p):
                 " GridNav and %s on Hopper." % (share(("cartsafe", "gridnav")), share(("hopper_speed",))))
 
 
+@block("results-fairness-final-costs")
+def results_fairness_final_costs(p):
+    doc = board(p.root, "fairness")
+    groups = {(g["algo"], g["cost_limit"]): g for g in doc["groups"] if g["env"] == "hopper_speed"}
+    limits = sorted({b for _, b in groups})
+    base = limits[len(limits) // 2]
+
+    def offs(a):
+        return {b: 100 * (cost(groups[(a, b)]) - b) / b for b in limits}
+    fo, cp = offs(REF), offs("cpo")
+    near = [b for b in limits if abs(fo[b]) < 1 and abs(cp[b]) < 1]
+    far = [(a, b, x) for a, o in ((REF, fo), ("cpo", cp)) for b, x in o.items() if abs(x) >= 1]
+    all_within = [b for b in limits if groups[(REF, b)]["within_limit_share"] == 1]
+    cpo_above = [b for b in limits if cp[b] > 0]
+    return bullets(
+        "**Final window J_C** is within 1 %% of the limit for both at %s of the %s limits%s; FOCOPS ends within it in"
+        " every seed at %s, CPO's mean %s above it at %s (the \"within limit\" column counts %s against %s as"
+        " outside)." % (
+            words(len(near)), words(len(limits)),
+            "" if not far else " (%s)" % "; ".join("%s at %gx: %s" % (ALGOS[a], b / base, sg(x) + " %")
+                                                   for a, b, x in far),
+            join("%gx" % (b / base) for b in all_within),
+            "%s to %s" % (sg(min(cp[b] for b in cpo_above)) + " %", sg(max(cp[b] for b in cpo_above)) + " %"),
+            join("%gx" % (b / base) for b in cpo_above), f(cost(groups[("cpo", base)])), f(base, 2)))
+
+
 # ---------------------------------------------------------------- rewriting and checking
 
 
