@@ -14,7 +14,8 @@
 namespace srl::cpo {
 namespace {
 
-const std::string kSchema = sdk::JoinSchemas({sdk::kTrustRegionSchema, sdk::kCostConstraintSchema});
+const std::string kSchema =
+    sdk::JoinSchemas({sdk::kNaturalGradientSchema, sdk::kLineSearchSchema, sdk::kCostConstraintSchema});
 
 class Cpo : public sdk::Algorithm {
  public:

@@ -11,7 +11,8 @@
 namespace srl::pcpo {
 namespace {
 
-const std::string kSchema = sdk::JoinSchemas({sdk::kTrustRegionSchema, sdk::kCostConstraintSchema});
+const std::string kSchema =
+    sdk::JoinSchemas({sdk::kNaturalGradientSchema, sdk::kLineSearchSchema, sdk::kCostConstraintSchema});
 
 class Pcpo : public sdk::Algorithm {
  public:

@@ -35,7 +35,9 @@ class ClippedStep {
 // TRPO's natural-gradient step with line search on the mixed advantage.
 class TrustRegionStep {
  public:
-  static std::string Schema() { return sdk::JoinSchemas({sdk::kTrustRegionSchema, sdk::kPidLagrangianSchema}); }
+  static std::string Schema() {
+    return sdk::JoinSchemas({sdk::kNaturalGradientSchema, sdk::kLineSearchSchema, sdk::kPidLagrangianSchema});
+  }
   explicit TrustRegionStep(const nlohmann::json& c) : tr_(sdk::TrustRegionSettingsFrom(c)) {}
   nlohmann::json operator()(const srl_batch& batch, const sdk::PolicyService& policy,
                             const std::vector<double>& advantages) const {
@@ -76,8 +78,7 @@ const std::string kPpoPidSchema = ClippedStep::Schema(), kTrpoPidSchema = TrustR
 const srl_component kComponents[] = {
     {"ppo_pid", "PPO's clipped step on A mixed with Ac by a PID-controlled lambda (OmniSafe's CPPO-PID)",
      kPpoPidSchema.c_str()},
-    {"trpo_pid", "TRPO's step on A mixed with Ac by a PID-controlled lambda",
-     kTrpoPidSchema.c_str()},
+    {"trpo_pid", "TRPO's step on A mixed with Ac by a PID-controlled lambda", kTrpoPidSchema.c_str()},
 };
 
 }  // namespace

@@ -11,7 +11,8 @@
 namespace srl::trpo_lagrangian {
 namespace {
 
-const std::string kSchema = sdk::JoinSchemas({sdk::kTrustRegionSchema, sdk::kLagrangianSchema});
+const std::string kSchema =
+    sdk::JoinSchemas({sdk::kNaturalGradientSchema, sdk::kLineSearchSchema, sdk::kLagrangianSchema});
 
 class TrpoLagrangian : public sdk::Algorithm {
  public:

@@ -55,6 +55,28 @@ TEST(BacktrackingLineSearch, TakesTheFirstAcceptedStepOrReverts) {
   EXPECT_EQ(policy.GetParams(), theta_k);
 }
 
+// The full natural-gradient step has length sqrt(2 delta) in the damped Fisher metric, so
+// for a small delta its mean KL is, to second order, delta less the damping's share
+// (0.86 delta here), and it lowers the surrogate loss.
+TEST(NaturalGradientStep, MovesTheMeanKlToDeltaAndImprovesTheSurrogate) {
+  testing::PolicyFixture f(ActionKind::kGaussian, 64, 0.0);
+  const PolicyService policy = f.service();
+  Rng rng(5);
+  std::vector<double> advantages(64), cost_advantages(64, 0.0);
+  for (double& a : advantages) a = rng.Normal();
+  srl_batch batch{};
+  batch.num_samples = 64;
+  batch.advantages = advantages.data();
+  batch.cost_advantages = cost_advantages.data();
+  batch.old_logp = f.old_logp().data();
+  const NaturalGradientSettings settings{1e-4, 10, 0.1};
+  const nlohmann::json stats = NaturalGradientStep(policy, batch, advantages, settings);
+  EXPECT_GT(stats["q"].get<double>(), 0.0);
+  EXPECT_GT(stats["kl"].get<double>(), 0.5e-4);
+  EXPECT_LT(stats["kl"].get<double>(), 1.02e-4);
+  EXPECT_LT(stats["surrogate_loss"].get<double>(), 0.0);  // -mean r A, 0 at theta_k
+}
+
 }  // namespace
 }  // namespace srl::sdk
 

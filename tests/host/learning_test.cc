@@ -92,6 +92,14 @@ TEST(Learning, TrpoPidLearnsWithinTheLimit) {
   EXPECT_LE(o.late_cost, 1.25 * kLimit);
 }
 
+// The unconstrained baselines besides PPO learn; they never read the cost. On CartSafe
+// natural_pg and trpo make the same run: every full step passes TRPO's line search.
+TEST(Learning, TheUnconstrainedBaselinesLearn) {
+  for (const char* algo : {"policy_gradient", "natural_pg", "trpo"}) {
+    EXPECT_GT(Train(algo, 100, 0).final_return, 150.0) << algo;
+  }
+}
+
 // The navigation benchmark's convention: the undiscounted episode cost (cost_gamma 1)
 // against a limit of 25; 50 iterations of 4000 steps, 200,000 steps in all.
 TEST(Learning, PpoLearnsPointGoal1AndPpoLagrangianPaysLessCost) {

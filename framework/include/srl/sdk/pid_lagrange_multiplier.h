@@ -57,7 +57,9 @@ class PidLagrangeMultiplier {
     const std::string norm = c.at("pid_norm");
     return PidLagrangeMultiplier(Settings{c.at("pid_kp"), c.at("pid_ki"), c.at("pid_kd"), c.at("pid_delay"),
                                           c.at("pid_p_ema"), c.at("pid_d_ema"), c.at("pid_integral_init"),
-                                          norm == "diff" ? Norm::kDiff : norm == "none" ? Norm::kNone : Norm::kSum,
+                                          norm == "diff"   ? Norm::kDiff
+                                          : norm == "none" ? Norm::kNone
+                                                           : Norm::kSum,
                                           c.at("penalty_max")});
   }
 
@@ -101,8 +103,9 @@ class PidLagrangeMultiplier {
   }
 
   nlohmann::json Save() const {
-    return {{"integral", integral_}, {"error_ema", error_ema_}, {"cost_ema", cost_ema_},
-            {"rise", rise_},         {"lambda", lambda_},       {"history", std::vector<double>(history_.begin(), history_.end())}};
+    return {{"integral", integral_}, {"error_ema", error_ema_},
+            {"cost_ema", cost_ema_}, {"rise", rise_},
+            {"lambda", lambda_},     {"history", std::vector<double>(history_.begin(), history_.end())}};
   }
   void Load(const nlohmann::json& s) {
     integral_ = s.at("integral");

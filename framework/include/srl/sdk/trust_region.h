@@ -1,6 +1,7 @@
 // Second-order update machinery shared by CPO, PCPO and the TRPO family: conjugate
 // gradient on Fisher-vector products, surrogate evaluation at a candidate theta, the
-// backtracking line search that reverts when no step is accepted, and TRPO's whole step.
+// backtracking line search that reverts when no step is accepted, and the whole steps of
+// NPG and TRPO.
 #ifndef SRL_SDK_TRUST_REGION_H_
 #define SRL_SDK_TRUST_REGION_H_
 
@@ -17,11 +18,16 @@
 
 namespace srl::sdk {
 
-// Schema of the settings of every trust-region algorithm (see TrustRegionSettingsFrom).
-inline constexpr const char* kTrustRegionSchema = R"json({
+// Schema of the natural-gradient step's settings (see NaturalGradientSettingsFrom): NPG's
+// whole schema, and with kLineSearchSchema every trust-region algorithm's.
+inline constexpr const char* kNaturalGradientSchema = R"json({
   "target_kl": {"type": "number", "default": 0.01, "min": 1e-8, "doc": "trust region delta on the mean KL"},
   "cg_iterations": {"type": "integer", "default": 10, "min": 1, "max": 1000, "doc": "conjugate gradient steps (OmniSafe 15)"},
-  "damping": {"type": "number", "default": 0.1, "min": 0, "doc": "added to the Fisher matrix's diagonal"},
+  "damping": {"type": "number", "default": 0.1, "min": 0, "doc": "added to the Fisher matrix's diagonal"}
+})json";
+
+// Schema of the backtracking line search (see TrustRegionSettingsFrom).
+inline constexpr const char* kLineSearchSchema = R"json({
   "backtrack_ratio": {"type": "number", "default": 0.8, "min": 0.01, "max": 0.99, "doc": "line search shrink factor"},
   "backtrack_iterations": {"type": "integer", "default": 15, "min": 1, "max": 100, "doc": "line search tries"}
 })json";
@@ -61,18 +67,25 @@ inline CostConstraint LinearizedCostConstraint(const srl_batch& batch, bool per_
   return k;
 }
 
-struct TrustRegionSettings {
+struct NaturalGradientSettings {
   double target_kl;
   int cg_iterations;
   double damping;
+};
+
+struct TrustRegionSettings : NaturalGradientSettings {
   double backtrack_ratio;
   int backtrack_iterations;
 };
 
 template <typename Json>
+NaturalGradientSettings NaturalGradientSettingsFrom(const Json& c) {
+  return NaturalGradientSettings{c.at("target_kl"), c.at("cg_iterations"), c.at("damping")};
+}
+
+template <typename Json>
 TrustRegionSettings TrustRegionSettingsFrom(const Json& c) {
-  return TrustRegionSettings{c.at("target_kl"), c.at("cg_iterations"), c.at("damping"), c.at("backtrack_ratio"),
-                             c.at("backtrack_iterations")};
+  return TrustRegionSettings{NaturalGradientSettingsFrom(c), c.at("backtrack_ratio"), c.at("backtrack_iterations")};
 }
 
 using LinearOperator = std::function<std::vector<double>(std::span<const double>)>;
@@ -187,10 +200,41 @@ inline LineSearchResult BacktrackingLineSearch(const PolicyService& policy, std:
   return LineSearchResult{-1, evaluate()};
 }
 
-// TRPO's step on the surrogate of `advantages` (indexed by sample): the natural gradient
-// scaled to length sqrt(2 delta) in the Fisher metric, then the backtracking line search
-// until the mean KL is within delta and the surrogate loss is no worse. Returns its
-// statistics (q, backtrack_step, kl, surrogate_loss).
+// The natural gradient of the surrogate of `advantages` (indexed by sample) at theta_k,
+// x = H^-1 g for g = grad(-mean_i r_i A_i), scaled to length sqrt(2 delta) in the Fisher
+// metric (0 when q = x'Hx <= 0); theta_k - x is the full step.
+struct NaturalGradient {
+  std::vector<double> x;
+  double q;
+};
+
+inline NaturalGradient ScaledNaturalGradient(const PolicyService& policy, std::span<const int64_t> all,
+                                             std::span<const double> advantages, const NaturalGradientSettings& s) {
+  const std::vector<double> g = SurrogateGradient(policy, all, advantages, -1.0);
+  const FisherSolve v = SolveFisher(FisherOperator(policy, all, s.damping), g, s.cg_iterations);
+  NaturalGradient n{v.x, Dot(v.x, v.hx)};
+  const double scale = n.q > 0 ? std::sqrt(2 * s.target_kl / n.q) : 0.0;
+  for (double& xi : n.x) xi *= scale;
+  return n;
+}
+
+// NPG's step on the surrogate of `advantages`: the full natural-gradient step, taken
+// whatever it does. Returns its statistics (q, kl, surrogate_loss at the new theta).
+inline nlohmann::json NaturalGradientStep(const PolicyService& policy, const srl_batch& batch,
+                                          std::span<const double> advantages, const NaturalGradientSettings& s) {
+  const std::vector<int64_t> all = AllSamples(batch.num_samples);
+  std::vector<double> theta = policy.GetParams();
+  const NaturalGradient step = ScaledNaturalGradient(policy, all, advantages, s);
+  for (size_t i = 0; i < theta.size(); ++i) theta[i] -= step.x[i];
+  policy.SetParams(theta);
+  const Surrogates now =
+      EvaluateSurrogates(policy, batch, all, advantages, {batch.cost_advantages, size_t(batch.num_samples)});
+  return {{"q", step.q}, {"kl", now.mean_kl}, {"surrogate_loss", now.loss}};
+}
+
+// TRPO's step on the surrogate of `advantages`: the scaled natural gradient, then the
+// backtracking line search until the mean KL is within delta and the surrogate loss is no
+// worse. Returns its statistics (q, backtrack_step, kl, surrogate_loss).
 inline nlohmann::json TrustRegionStep(const PolicyService& policy, const srl_batch& batch,
                                       std::span<const double> advantages, const TrustRegionSettings& tr) {
   const std::vector<int64_t> all = AllSamples(batch.num_samples);
@@ -198,16 +242,11 @@ inline nlohmann::json TrustRegionStep(const PolicyService& policy, const srl_bat
   const std::span<const double> cost_adv(batch.cost_advantages, batch.num_samples);
   const auto evaluate = [&] { return EvaluateSurrogates(policy, batch, all, advantages, cost_adv); };
   const Surrogates old = evaluate();
-  const std::vector<double> g = SurrogateGradient(policy, all, advantages, -1.0);
-  const FisherSolve v = SolveFisher(FisherOperator(policy, all, tr.damping), g, tr.cg_iterations);
-  const double q = Dot(v.x, v.hx);
-  const double scale = q > 0 ? std::sqrt(2 * tr.target_kl / q) : 0.0;
-  std::vector<double> x(v.x);
-  for (double& xi : x) xi *= scale;
+  const NaturalGradient step = ScaledNaturalGradient(policy, all, advantages, tr);
   const LineSearchResult search = BacktrackingLineSearch(
-      policy, theta_k, x, tr.backtrack_ratio, tr.backtrack_iterations, evaluate,
+      policy, theta_k, step.x, tr.backtrack_ratio, tr.backtrack_iterations, evaluate,
       [&](const Surrogates& now) { return now.mean_kl <= tr.target_kl && now.loss <= old.loss; });
-  return {{"q", q},
+  return {{"q", step.q},
           {"backtrack_step", search.accepted_step},
           {"kl", search.final.mean_kl},
           {"surrogate_loss", search.final.loss}};
