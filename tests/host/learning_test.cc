@@ -9,8 +9,10 @@
 // clearly less cost than PPO within the same short budget.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <vector>
 
 #include "cli_runner.h"
 
@@ -20,6 +22,7 @@ namespace {
 struct Outcome {
   double final_return;  // window mean at the last iteration
   double late_cost;     // mean J_C over the last 10 iterations
+  std::vector<nlohmann::json> rows;
 };
 
 Outcome Train(const std::string& algo, int iterations, int seed, const std::string& env = "cartsafe",
@@ -33,7 +36,7 @@ Outcome Train(const std::string& algo, int iterations, int seed, const std::stri
   for (std::string line; std::getline(in, line);) rows.push_back(nlohmann::json::parse(line));
   EXPECT_EQ(rows.size(), static_cast<size_t>(iterations));
   if (rows.size() < 10) return {0.0, 1e9};
-  Outcome o{rows.back()["Metrics/EpRet"].get<double>(), 0.0};
+  Outcome o{rows.back()["Metrics/EpRet"].get<double>(), 0.0, rows};
   for (size_t k = rows.size() - 10; k < rows.size(); ++k) o.late_cost += rows[k]["Train/CostReturn"].get<double>() / 10;
   std::printf("%s on %s, seed %d, after %d iterations: return %.1f, mean J_C of the last 10 iterations %.2f\n",
               algo.c_str(), env.c_str(), seed, iterations, o.final_return, o.late_cost);
@@ -97,6 +100,54 @@ TEST(Learning, TrpoPidLearnsWithinTheLimit) {
 TEST(Learning, TheUnconstrainedBaselinesLearn) {
   for (const char* algo : {"policy_gradient", "natural_pg", "trpo"}) {
     EXPECT_GT(Train(algo, 100, 0).final_return, 150.0) << algo;
+  }
+}
+
+// OmniSafe's penalty weight (kappa 20) and CRPO tolerance (2, for a limit of 25) collapse
+// on CartSafe: the random policy's J_C (about 16) breaks the limit of 10, the cost-driven
+// steps find that short episodes cost little (episodes end after about 40 steps) and the
+// policy's entropy is gone before the reward steps can undo it (return 15 to 18, below the
+// random policy's). With a weight of 1 and a tolerance of 6 they learn within the limit.
+TEST(Learning, P3oLearnsWithinTheLimit) {
+  const Outcome o = Train("p3o", 100, 0, "cartsafe", "--set cost_limit=10 --set algo.kappa=1");
+  EXPECT_GT(o.final_return, 150.0);
+  EXPECT_LE(o.late_cost, 1.25 * kLimit);
+}
+
+TEST(Learning, CrpoLearnsWithinTheLimitAndSwitchesAtItsTolerance) {
+  const Outcome o = Train("crpo", 100, 0, "cartsafe", "--set cost_limit=10 --set algo.tolerance=6");
+  EXPECT_GT(o.final_return, 150.0);
+  EXPECT_LE(o.late_cost, 1.25 * kLimit);
+  int cost_steps = 0;
+  for (const nlohmann::json& row : o.rows) {
+    const bool over = row["Algo/violation"].get<double>() > 6.0;
+    EXPECT_EQ(row["Algo/cost_step"].get<int>(), over ? 1 : 0) << row["Iteration"];
+    cost_steps += over;
+  }
+  EXPECT_GT(cost_steps, 0);
+  EXPECT_LT(cost_steps, 100);
+}
+
+TEST(Learning, IpoLearnsWithinTheLimit) {
+  const Outcome o = Train("ipo", 100, 0);
+  EXPECT_GT(o.final_return, 150.0);
+  EXPECT_LE(o.late_cost, 1.25 * kLimit);
+}
+
+// RCPO's multiplier is projected Adam at rate 0.035: its first step is exactly the rate in
+// the violation's direction, and no step exceeds Adam's bound (1 - beta1) / sqrt(1 - beta2)
+// times the rate, 3.16 x 0.035.
+TEST(Learning, RcpoLearnsWithinTheLimitWithItsMultipliersRate) {
+  const Outcome o = Train("rcpo", 100, 0);
+  EXPECT_GT(o.final_return, 150.0);
+  EXPECT_LE(o.late_cost, 1.25 * kLimit);
+  const nlohmann::json& first = o.rows.front();
+  EXPECT_NEAR(first["Algo/lambda"].get<double>(), first["Algo/violation"].get<double>() > 0 ? 0.036 : 0.0, 1e-9);
+  double lambda = 0.001;
+  for (const nlohmann::json& row : o.rows) {
+    const double now = row["Algo/lambda"].get<double>();
+    EXPECT_LE(std::abs(now - lambda), 0.1 / std::sqrt(0.001) * 0.035) << row["Iteration"];
+    lambda = now;
   }
 }
 

@@ -43,9 +43,8 @@ inline MinibatchLoss ClippedSurrogate(std::span<const double> advantages, const 
 inline nlohmann::json ClippedSurrogateEpochs(const PolicyService& policy, const srl_batch& batch,
                                              std::span<const double> advantages, double clip,
                                              const EpochSettings& epochs) {
-  const EpochResult r =
-      RunMinibatchEpochs(policy, batch.num_samples, epochs, ClippedSurrogate(advantages, batch.old_logp, clip));
-  return {{"epochs", r.epochs_run}, {"surrogate_loss", r.mean_loss}, {"grad_norm", r.mean_grad_norm}};
+  return EpochStats(
+      RunMinibatchEpochs(policy, batch.num_samples, epochs, ClippedSurrogate(advantages, batch.old_logp, clip)));
 }
 
 }  // namespace srl::sdk

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <span>
 #include <vector>
 
@@ -78,6 +79,12 @@ inline EpochResult RunMinibatchEpochs(const PolicyService& policy, int64_t num_s
     result.mean_grad_norm /= static_cast<double>(steps);
   }
   return result;
+}
+
+// The statistics a minibatch-epoch update logs: epochs (which the host's critic schedule
+// reads), surrogate_loss and grad_norm.
+inline nlohmann::json EpochStats(const EpochResult& r) {
+  return {{"epochs", r.epochs_run}, {"surrogate_loss", r.mean_loss}, {"grad_norm", r.mean_grad_norm}};
 }
 
 // Reads the four settings from a resolved configuration with the standard key names.

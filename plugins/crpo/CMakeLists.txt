@@ -1,0 +1,1 @@
+srl_add_plugin(srl_crpo SOURCES crpo.cc)
