@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.22)
 # The version follows the plugin ABI's major.minor (framework/include/srl/abi/srl_plugin.h):
 # the installed package of version X.Y builds plugins for ABI X.Y.
-project(safe_rl_bench VERSION 1.5.0 LANGUAGES CXX)
+project(safe_rl_bench VERSION 1.6.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

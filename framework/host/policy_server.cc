@@ -43,7 +43,7 @@ template <typename T>
 srl_policy_service PolicyServer<T>::service() {
   return srl_policy_service{
       sizeof(srl_policy_service), this,           &NumParams,   &GetParams, &SetParams, &Evaluate, &Backward,
-      &FisherVectorProduct,       &OptimizerStep, &Permutation, &KlTo};
+      &FisherVectorProduct,       &OptimizerStep, &Permutation, &KlTo,      &BackwardTo};
 }
 
 template <typename T>
@@ -109,18 +109,24 @@ srl_status PolicyServer<T>::Evaluate(void* ctx, const int64_t* indices, int64_t 
 }
 
 template <typename T>
+void PolicyServer<T>::BackwardAgainst(const Matrix& ref_outputs, const Vector& ref_log_std, int64_t count,
+                                      const double* dlogp, const double* dkl, double* grad) {
+  if (dlogp) CheckFinite(dlogp, count, "dlogp");
+  if (dkl) CheckFinite(dkl, count, "dkl");
+  const T* dlogp_t = Convert(dlogp, count, logp_);
+  const T* dkl_t = Convert(dkl, count, kl_);
+  out_.resize(policy_.num_params());
+  policy_.Backward(obs_, actions_, ref_outputs, ref_log_std, dlogp_t, dkl_t, out_.data());
+  std::copy(out_.begin(), out_.end(), grad);
+}
+
+template <typename T>
 srl_status PolicyServer<T>::Backward(void* ctx, const int64_t* indices, int64_t count, const double* dlogp,
                                      const double* dkl, double* grad, srl_error* err) {
   return sdk::Guard(err, [&] {
     PolicyServer& s = Self<T>(ctx);
     s.Gather(indices, count);
-    if (dlogp) CheckFinite(dlogp, count, "dlogp");
-    if (dkl) CheckFinite(dkl, count, "dkl");
-    const T* dlogp_t = Convert(dlogp, count, s.logp_);
-    const T* dkl_t = Convert(dkl, count, s.kl_);
-    s.out_.resize(s.policy_.num_params());
-    s.policy_.Backward(s.obs_, s.actions_, s.old_outputs_, s.batch_.old_log_std, dlogp_t, dkl_t, s.out_.data());
-    std::copy(s.out_.begin(), s.out_.end(), grad);
+    s.BackwardAgainst(s.old_outputs_, s.batch_.old_log_std, count, dlogp, dkl, grad);
   });
 }
 
@@ -158,30 +164,42 @@ srl_status PolicyServer<T>::Permutation(void* ctx, int64_t* out, int64_t count, 
 }
 
 template <typename T>
+typename Policy<T>::Snapshot PolicyServer<T>::ReferenceDistribution(const double* reference) {
+  AlignedVector<T>& theta = policy_.params();
+  CheckFinite(reference, static_cast<int64_t>(theta.size()), "reference");
+  // the network at the reference parameters, with theta put back afterwards whatever happens
+  in_.assign(theta.begin(), theta.end());
+  struct Restore {
+    AlignedVector<T>& theta;
+    const AlignedVector<T>& saved;
+    ~Restore() { std::copy(saved.begin(), saved.end(), theta.begin()); }
+  };
+  const Restore restore{theta, in_};
+  std::copy(reference, reference + theta.size(), theta.begin());
+  return policy_.Distribution(obs_);
+}
+
+template <typename T>
 srl_status PolicyServer<T>::KlTo(void* ctx, const int64_t* indices, int64_t count, const double* reference, double* kl,
                                  srl_error* err) {
   return sdk::Guard(err, [&] {
     PolicyServer& s = Self<T>(ctx);
     s.Gather(indices, count);
-    AlignedVector<T>& theta = s.policy_.params();
-    CheckFinite(reference, static_cast<int64_t>(theta.size()), "reference");
-    // pi_ref's distribution on the samples: the network at the reference parameters, with
-    // theta put back afterwards whatever happens
-    s.in_.assign(theta.begin(), theta.end());
-    struct Restore {
-      AlignedVector<T>& theta;
-      const AlignedVector<T>& saved;
-      ~Restore() { std::copy(saved.begin(), saved.end(), theta.begin()); }
-    };
-    typename Policy<T>::Snapshot ref;
-    {
-      const Restore restore{theta, s.in_};
-      std::copy(reference, reference + theta.size(), theta.begin());
-      ref = s.policy_.Distribution(s.obs_);
-    }
+    const typename Policy<T>::Snapshot ref = s.ReferenceDistribution(reference);
     s.kl_.resize(count);
     s.policy_.Evaluate(s.obs_, s.actions_, ref.outputs, ref.log_std, nullptr, s.kl_.data(), nullptr);
     std::copy(s.kl_.begin(), s.kl_.end(), kl);
+  });
+}
+
+template <typename T>
+srl_status PolicyServer<T>::BackwardTo(void* ctx, const int64_t* indices, int64_t count, const double* reference,
+                                       const double* dlogp, const double* dkl, double* grad, srl_error* err) {
+  return sdk::Guard(err, [&] {
+    PolicyServer& s = Self<T>(ctx);
+    s.Gather(indices, count);
+    const typename Policy<T>::Snapshot ref = s.ReferenceDistribution(reference);
+    s.BackwardAgainst(ref.outputs, ref.log_std, count, dlogp, dkl, grad);
   });
 }
 

@@ -50,6 +50,16 @@ class PolicyServer {
   static srl_status Permutation(void* ctx, int64_t* out, int64_t count, srl_error* err);
   static srl_status KlTo(void* ctx, const int64_t* indices, int64_t count, const double* reference, double* kl,
                          srl_error* err);
+  static srl_status BackwardTo(void* ctx, const int64_t* indices, int64_t count, const double* reference,
+                               const double* dlogp, const double* dkl, double* grad, srl_error* err);
+
+  using Matrix = typename Policy<T>::Matrix;
+  using Vector = typename Policy<T>::Vector;
+  // The distribution of the policy with parameters `reference` on the gathered samples.
+  typename Policy<T>::Snapshot ReferenceDistribution(const double* reference);
+  // Backward's gradient on the gathered samples, the KL taken to the given distribution.
+  void BackwardAgainst(const Matrix& ref_outputs, const Vector& ref_log_std, int64_t count, const double* dlogp,
+                       const double* dkl, double* grad);
 
   // Copies the selected columns into the gather buffers; throws on bad indices.
   void Gather(const int64_t* indices, int64_t count);

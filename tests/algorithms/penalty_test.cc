@@ -64,7 +64,7 @@ TEST(IpoPenalty, IsTheLogBarriersGradientInsideTheLimitAndPmaxOutside) {
   EXPECT_NEAR(IpoPenalty(20.0, d, kappa, 1.0), 0.002, 1e-9);
   EXPECT_EQ(IpoPenalty(24.995, d, kappa, 1.0), 1.0);  // p would be 2: capped
   EXPECT_EQ(IpoPenalty(25.0, d, kappa, 1.0), 1.0);
-  EXPECT_EQ(IpoPenalty(30.0, d, kappa, 1.0), 1.0);    // infeasible: p < 0, replaced
+  EXPECT_EQ(IpoPenalty(30.0, d, kappa, 1.0), 1.0);  // infeasible: p < 0, replaced
 }
 
 }  // namespace

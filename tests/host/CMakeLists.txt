@@ -16,7 +16,7 @@ add_dependencies(pipeline_test safe-rl-bench srl_classic srl_ppo srl_focops srl_
 if(SRL_BUILD_SLOW_TESTS)
   srl_add_test(learning_test SOURCES learning_test.cc cli_runner.cc LIBRARIES nlohmann_json::nlohmann_json)
   add_dependencies(learning_test safe-rl-bench srl_classic srl_navigation srl_ppo srl_ppo_lagrangian srl_focops srl_cpo
-    srl_trpo_lagrangian srl_pcpo srl_pid_lagrangian srl_unconstrained srl_penalty srl_crpo srl_rcpo)
+    srl_trpo_lagrangian srl_pcpo srl_pid_lagrangian srl_unconstrained srl_penalty srl_crpo srl_rcpo srl_cup)
   srl_add_test(crash_test SOURCES crash_test.cc cli_runner.cc LIBRARIES nlohmann_json::nlohmann_json)
   add_dependencies(crash_test safe-rl-bench srl_classic srl_ppo)
 endif()
@@ -43,7 +43,7 @@ add_dependencies(bad_input_test safe-rl-bench srl_classic srl_ppo srl_focops srl
 
 srl_add_test(check_test SOURCES check_test.cc cli_runner.cc)
 add_dependencies(check_test srl_classic srl_mujoco srl_navigation srl_focops srl_cpo srl_pcpo srl_ppo srl_ppo_lagrangian
-  srl_trpo_lagrangian srl_pid_lagrangian srl_unconstrained srl_penalty srl_crpo srl_rcpo test_unseeded_env test_forgetful_algo test_older_minor test_wrong_major test_bad_env)
+  srl_trpo_lagrangian srl_pid_lagrangian srl_unconstrained srl_penalty srl_crpo srl_rcpo srl_cup test_unseeded_env test_forgetful_algo test_older_minor test_wrong_major test_bad_env)
 
 srl_add_test(exported_policy_test SOURCES exported_policy_test.cc LIBRARIES srl_host)
 

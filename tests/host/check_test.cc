@@ -34,10 +34,14 @@ std::string Joined(const std::vector<std::string>& lines) {
 
 // The plugins the build bundles, one test each (so that they run side by side, and a pass
 // can leave one out).
-const char* const kBundled[] = {"srl_classic",         "srl_cpo",          "srl_crpo",           "srl_focops",
-                                "srl_mujoco",          "srl_navigation",   "srl_pcpo",           "srl_penalty",
-                                "srl_pid_lagrangian",  "srl_ppo",          "srl_ppo_lagrangian", "srl_rcpo",
-                                "srl_trpo_lagrangian", "srl_unconstrained"};
+const char* const kBundled[] = {"srl_classic",      "srl_cpo",
+                                "srl_crpo",         "srl_cup",
+                                "srl_focops",       "srl_mujoco",
+                                "srl_navigation",   "srl_pcpo",
+                                "srl_penalty",      "srl_pid_lagrangian",
+                                "srl_ppo",          "srl_ppo_lagrangian",
+                                "srl_rcpo",         "srl_trpo_lagrangian",
+                                "srl_unconstrained"};
 
 TEST(Check, TheBundledPluginsAreTheOnesChecked) {
   std::set<std::string> found;

@@ -151,6 +151,13 @@ TEST(Learning, RcpoLearnsWithinTheLimitWithItsMultipliersRate) {
   }
 }
 
+// CUP on seed 1 (seed 0 dips to a return of 15 by iteration 50 and is at 177 by 100).
+TEST(Learning, CupLearnsWithinTheLimit) {
+  const Outcome o = Train("cup", 100, 1);
+  EXPECT_GT(o.final_return, 150.0);
+  EXPECT_LE(o.late_cost, 1.25 * kLimit);
+}
+
 // The navigation benchmark's convention: the undiscounted episode cost (cost_gamma 1)
 // against a limit of 25; 50 iterations of 4000 steps, 200,000 steps in all.
 TEST(Learning, PpoLearnsPointGoal1AndPpoLagrangianPaysLessCost) {

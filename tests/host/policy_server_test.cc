@@ -122,6 +122,40 @@ TEST_F(PolicyServerTest, PermutationIsSeededAndComplete) {
   EXPECT_NE(a, b);
 }
 
+// backward_to (ABI 1.6) is the exact gradient of sum_j (dlogp_j logp_j + dkl_j KL(pi_theta
+// || pi_ref)_j): central differences of evaluate's log-probs and kl_to's KLs agree with it
+// in every parameter, the log-std included (the core policy's KL gradient against any
+// distribution, Categorical too, is checked in PolicyKindTest.BackwardMatchesFiniteDifferences).
+TEST_F(PolicyServerTest, BackwardToIsTheGradientOfTheKlToAReference) {
+  const int64_t idx[] = {2, 3, 7};
+  const double dlogp[] = {0.4, -0.2, 0.1}, dkl[] = {1.0, 0.5, -0.7};
+  const int64_t n = policy_.num_params();
+  std::vector<double> theta(n), reference(n), grad(n);
+  ASSERT_EQ(s_.get_params(s_.ctx, theta.data(), &err_), SRL_OK);
+  for (int64_t i = 0; i < n; ++i) reference[i] = theta[i] + 0.2 * std::cos(3.0 + static_cast<double>(i));
+  ASSERT_EQ(s_.backward_to(s_.ctx, idx, 3, reference.data(), dlogp, dkl, grad.data(), &err_), SRL_OK) << message_;
+  const auto loss = [&](const std::vector<double>& at) {
+    double logp[3], kl[3];
+    EXPECT_EQ(s_.set_params(s_.ctx, at.data(), &err_), SRL_OK);
+    EXPECT_EQ(s_.evaluate(s_.ctx, idx, 3, logp, nullptr, nullptr, &err_), SRL_OK);
+    EXPECT_EQ(s_.kl_to(s_.ctx, idx, 3, reference.data(), kl, &err_), SRL_OK);
+    double sum = 0.0;
+    for (int j = 0; j < 3; ++j) sum += dlogp[j] * logp[j] + dkl[j] * kl[j];
+    return sum;
+  };
+  for (int64_t i = 0; i < n; ++i) {
+    std::vector<double> up = theta, down = theta;
+    up[i] += 1e-6, down[i] -= 1e-6;
+    EXPECT_NEAR(grad[i], (loss(up) - loss(down)) / 2e-6, 1e-6) << "parameter " << i;
+  }
+  // at theta = reference the KL's gradient vanishes: only the log-prob part is left
+  std::vector<double> only_logp(n);
+  ASSERT_EQ(s_.set_params(s_.ctx, reference.data(), &err_), SRL_OK);
+  ASSERT_EQ(s_.backward_to(s_.ctx, idx, 3, reference.data(), dlogp, dkl, grad.data(), &err_), SRL_OK);
+  ASSERT_EQ(s_.backward_to(s_.ctx, idx, 3, reference.data(), dlogp, nullptr, only_logp.data(), &err_), SRL_OK);
+  for (int64_t i = 0; i < n; ++i) EXPECT_NEAR(grad[i], only_logp[i], 1e-12) << "parameter " << i;
+}
+
 // kl_to (ABI 1.3) is evaluate's KL against any parameter vector: 0 against theta itself,
 // evaluate's KL against the sampling parameters theta_k, KL(pi_theta || pi_ref) computed
 // from the policy at the reference parameters otherwise; theta is left as it was.

@@ -74,6 +74,11 @@ typedef struct srl_policy_service {
    * intermediate policy the plugin keeps): evaluate's KL against any policy, not only pi_k. */
   srl_status (*kl_to)(void* ctx, const int64_t* indices, int64_t count, const double* reference, double* kl,
                       srl_error* err);
+  /* ABI 1.6: backward with the KL taken to pi_ref (as kl_to) instead of pi_k: the gradient
+   * w.r.t. theta of sum_j (dlogp[j] * logp_j + dkl[j] * KL(pi_theta || pi_ref)_j), e.g. the
+   * pull toward an intermediate policy of CUP's projection. */
+  srl_status (*backward_to)(void* ctx, const int64_t* indices, int64_t count, const double* reference,
+                            const double* dlogp, const double* dkl, double* grad, srl_error* err);
 } srl_policy_service;
 
 typedef struct srl_algo_api {

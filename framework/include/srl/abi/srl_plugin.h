@@ -13,7 +13,7 @@ extern "C" {
 
 /* The host refuses a plugin whose major differs or whose minor is newer than these. */
 #define SRL_ABI_VERSION_MAJOR 1
-#define SRL_ABI_VERSION_MINOR 5
+#define SRL_ABI_VERSION_MINOR 6
 
 /* Name of the symbol the host looks up in every plugin library. */
 #define SRL_ENTRY_SYMBOL "srl_get_plugin_info"

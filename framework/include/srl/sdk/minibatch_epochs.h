@@ -46,12 +46,16 @@ struct EpochResult {
 using MinibatchLoss = std::function<double(std::span<const int64_t> indices, std::span<const double> logp,
                                            std::span<const double> kl, std::span<double> dlogp, std::span<double> dkl)>;
 
-// Runs the epochs over a batch of `num_samples` samples.
+// Runs the epochs over a batch of `num_samples` samples. The KL the loss sees, the one its
+// dkl coefficients weigh and the one the early stop reads is KL(pi_theta || pi_k); with a
+// `reference` (num_params values; ABI 1.6) it is KL(pi_theta || pi_ref) to the policy with
+// those parameters instead.
 inline EpochResult RunMinibatchEpochs(const PolicyService& policy, int64_t num_samples, const EpochSettings& s,
-                                      const MinibatchLoss& loss) {
+                                      const MinibatchLoss& loss, std::span<const double> reference = {}) {
   std::vector<int64_t> all(num_samples);
   for (int64_t i = 0; i < num_samples; ++i) all[i] = i;
   const int64_t mb = s.minibatch_size;
+  const bool to_reference = !reference.empty();
   std::vector<double> logp(mb), kl(mb), dlogp(mb), dkl(mb), batch_kl(num_samples);
   EpochResult result;
   int64_t steps = 0;
@@ -60,16 +64,23 @@ inline EpochResult RunMinibatchEpochs(const PolicyService& policy, int64_t num_s
     for (int64_t start = 0; start < num_samples; start += mb) {
       const int64_t m = std::min(mb, num_samples - start);
       const std::span<const int64_t> idx(order.data() + start, m);
-      policy.Evaluate(idx, std::span(logp.data(), m), std::span(kl.data(), m), {});
+      policy.Evaluate(idx, std::span(logp.data(), m), to_reference ? std::span<double>() : std::span(kl.data(), m), {});
+      if (to_reference) policy.KlTo(idx, reference, std::span(kl.data(), m));
       result.mean_loss += loss(idx, std::span(logp.data(), m), std::span(kl.data(), m), std::span(dlogp.data(), m),
                                std::span(dkl.data(), m));
-      std::vector<double> grad = policy.Backward(idx, std::span(dlogp.data(), m), std::span(dkl.data(), m));
+      std::vector<double> grad =
+          to_reference ? policy.BackwardTo(idx, reference, std::span(dlogp.data(), m), std::span(dkl.data(), m))
+                       : policy.Backward(idx, std::span(dlogp.data(), m), std::span(dkl.data(), m));
       result.mean_grad_norm += s.max_grad_norm > 0 ? ClipByNorm(grad, s.max_grad_norm) : std::sqrt(Dot(grad, grad));
       policy.OptimizerStep(grad);
       ++steps;
     }
     ++result.epochs_run;
-    policy.Evaluate(all, {}, batch_kl, {});
+    if (to_reference) {
+      policy.KlTo(all, reference, batch_kl);
+    } else {
+      policy.Evaluate(all, {}, batch_kl, {});
+    }
     result.mean_kl = 0.0;
     for (double k : batch_kl) result.mean_kl += k / static_cast<double>(num_samples);
     if (result.mean_kl > s.target_kl) break;

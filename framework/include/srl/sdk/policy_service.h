@@ -76,6 +76,21 @@ class PolicyService {
     });
   }
 
+  // Backward's gradient with the KL taken to pi_ref, the policy with parameters `reference`
+  // (ABI 1.6): of sum_j (dlogp[j] logp_j + dkl[j] KL(pi_theta || pi_ref)_j).
+  std::vector<double> BackwardTo(std::span<const int64_t> indices, std::span<const double> reference,
+                                 std::span<const double> dlogp, std::span<const double> dkl) const {
+    if (static_cast<int64_t>(reference.size()) != num_params()) {
+      throw Error(SRL_ERR_INVALID_ARGUMENT, "policy service: BackwardTo needs num_params reference values");
+    }
+    std::vector<double> grad(static_cast<size_t>(num_params()));
+    Check([&](srl_error* e) {
+      return s_.backward_to(s_.ctx, indices.data(), static_cast<int64_t>(indices.size()), reference.data(),
+                            dlogp.empty() ? nullptr : dlogp.data(), dkl.empty() ? nullptr : dkl.data(), grad.data(), e);
+    });
+    return grad;
+  }
+
   // A seeded permutation of [0, count).
   std::vector<int64_t> Permutation(int64_t count) const {
     std::vector<int64_t> out(count);

@@ -1,0 +1,1 @@
+srl_add_plugin(srl_cup SOURCES cup.cc)
