@@ -24,6 +24,10 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # scheduler: the normal pass has both. The conformance check of the navigation plugin (18
 # tasks of MuJoCo stepping, about two minutes here) is left to the normal pass too: its
 # code runs under the sanitizers in tests/envs/navigation_*_test. The README figures' check
-# is Python over committed files, no host code: the normal pass runs it
+# is Python over committed files, no host code: the normal pass runs it. So are the checks
+# of the algorithm plugins whose update is built from SDK pieces that the other plugins'
+# checks and the algorithm tests already run here (a check is about 15 s of CPU under the
+# sanitizers, and CI has 30 minutes); their own loss and controller code is tested here in
+# tests/algorithms
 ctest --test-dir "$build_dir" --output-on-failure --parallel "$(nproc)" --timeout 900 \
-  -E 'Learn|Learning|Crash|Install|Slurm|PassesEveryCheck/srl_navigation|ReadmeFigures'
+  -E 'Learn|Learning|Crash|Install|Slurm|PassesEveryCheck/srl_(navigation|cup|crpo|penalty|pid_lagrangian|rcpo|unconstrained)|ReadmeFigures'
