@@ -44,14 +44,16 @@ sdk::MinibatchLoss ProjectionLoss(std::span<const double> cost_advantages, const
 class Cup : public sdk::Algorithm {
  public:
   explicit Cup(const nlohmann::json& c)
-      : clip_(c.at("clip")), epochs_(sdk::EpochSettingsFrom(c)), nu_(sdk::LagrangeMultiplier::FromLagrangianConfig(c)) {}
+      : clip_(c.at("clip")),
+        epochs_(sdk::EpochSettingsFrom(c)),
+        nu_(sdk::LagrangeMultiplier::FromLagrangianConfig(c)) {}
 
   nlohmann::json Update(const srl_batch& batch, const sdk::PolicyService& policy) override {
     const double violation = batch.cost_return - batch.cost_limit;
     nu_.Update(violation);
     const std::span<const double> advantages(batch.advantages, batch.num_samples);
-    const sdk::EpochResult improvement =
-        sdk::RunMinibatchEpochs(policy, batch.num_samples, epochs_, sdk::ClippedSurrogate(advantages, batch.old_logp, clip_));
+    const sdk::EpochResult improvement = sdk::RunMinibatchEpochs(
+        policy, batch.num_samples, epochs_, sdk::ClippedSurrogate(advantages, batch.old_logp, clip_));
     const std::vector<double> pi_mid = policy.GetParams();
     const double c = (1.0 - batch.gamma * batch.gae_lambda) / (1.0 - batch.gamma);
     const sdk::EpochResult projection = sdk::RunMinibatchEpochs(
